@@ -1,0 +1,47 @@
+"""Controller and grasp-detector settings shared by every backend (values from the protocol)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+#: Go1 motor torque limits (hip, thigh, calf), N·m (go1-model.md §4).
+GO1_TORQUE_LIMITS_NM: tuple[float, float, float] = (23.7, 23.7, 35.55)
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """The paper's Cartesian PD: Kp = k·I₃, Kd = kd_ratio·Kp, joint damping kd_joint.
+
+    rate_hz: control rate (Hz); kd_ratio: s; kd_joint: N·m·s/rad; waiting_stiffness: k (N/m) used
+    while waiting for a grasp and returning; torque_limits_nm: per joint (hip, thigh, calf), N·m.
+    """
+
+    rate_hz: float = 1000.0
+    kd_ratio: float = 0.02
+    kd_joint: float = 0.8
+    waiting_stiffness: float = 200.0
+    torque_limits_nm: tuple[float, float, float] = GO1_TORQUE_LIMITS_NM
+
+    @property
+    def dt_s(self) -> float:
+        return 1.0 / self.rate_hz
+
+
+@dataclass(frozen=True)
+class GraspSettings:
+    """When a grasp counts as detected.
+
+    detector: "ratio" (the paper: |τ| > threshold·|τ_nom|) or "deviation" (|τ − τ_nom| >
+    (threshold − 1)·|τ_nom| + floor_nm, which also sees pushes that unload gravity);
+    min_joints: of the 3 FR joints; nominal_window_s: s of waiting averaged into τ_nom;
+    settle_s: s ignored after waiting starts; debounce_s: s the condition must hold;
+    floor_nm: N·m added to the deviation threshold against torque noise.
+    """
+
+    detector: str = "ratio"
+    threshold: float = 1.5
+    min_joints: int = 2
+    nominal_window_s: float = 1.0
+    settle_s: float = 1.0
+    debounce_s: float = 0.02
+    floor_nm: float = 0.05
