@@ -1,0 +1,3 @@
+from quadshake_cli.cli.main import main
+
+main()

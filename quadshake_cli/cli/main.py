@@ -1,0 +1,85 @@
+"""The console script: run the Typer app and map every outcome to a named exit status.
+
+Expected errors become one line on stderr (no traceback unless --debug); Ctrl-C exits 130.
+The commands below handle none of this themselves.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from quadshake_cli.cli.environment import Environment
+from quadshake_cli.cli.exit_codes import ExitCode
+
+
+def classify(exc: BaseException) -> tuple[ExitCode, str]:
+    """The exit status and the one-line message for an exception raised by a command."""
+    from quadshake_cli.study.errors import (
+        InterruptedSession,
+        SessionExists,
+        StudyError,
+    )
+    from quadshake_cli.study.protocol import ProtocolError
+
+    if isinstance(exc, ProtocolError):
+        return ExitCode.INVALID_CONFIG, str(exc)
+    if isinstance(exc, SessionExists):
+        return ExitCode.SESSION_EXISTS, str(exc)
+    if isinstance(exc, InterruptedSession):
+        return ExitCode.INTERRUPTED, str(exc)
+    if isinstance(exc, StudyError):
+        return exc.exit_code, str(exc)
+    if type(exc).__name__ == "BackendUnavailable":
+        return ExitCode.BACKEND_UNAVAILABLE, str(exc)
+    if type(exc).__name__ in ("ConfigError", "CohortError"):
+        return ExitCode.INVALID_CONFIG, str(exc)
+    if type(exc).__name__ in ("RobotFault", "GraspTimeout"):
+        return ExitCode.ERROR, str(exc)
+    return (
+        ExitCode.ERROR,
+        f"internal error: {type(exc).__name__}: {exc} (run with --debug for details)",
+    )
+
+
+def _click_exceptions():
+    """Click's exception module: vendored inside newer Typer releases, a dependency of older ones."""
+    try:
+        from typer._click import exceptions
+    except ImportError:  # typer < 0.29 depends on click
+        from click import exceptions
+    return exceptions
+
+
+def run(argv: list[str], env: Environment) -> int:
+    """Run the CLI with arguments argv in env; return the exit status."""
+    import typer
+
+    from quadshake_cli.cli.app import app
+
+    click_exc = _click_exceptions()
+    exits = (typer.Exit, getattr(click_exc, "Exit", typer.Exit))
+    aborts = (typer.Abort, getattr(click_exc, "Abort", typer.Abort), KeyboardInterrupt)
+    err = env.stderr or sys.stderr
+    try:
+        result = app(args=argv, prog_name="quadshake", obj=env, standalone_mode=False)
+    except exits as exc:
+        return int(exc.exit_code)
+    except aborts:
+        print("quadshake: interrupted", file=err)
+        return ExitCode.INTERRUPTED
+    except click_exc.ClickException as exc:
+        exc.show(file=err)
+        return ExitCode.USAGE if isinstance(exc, click_exc.UsageError) else ExitCode.ERROR
+    except Exception as exc:
+        if env.debug:
+            raise
+        code, message = classify(exc)
+        print(f"quadshake: {message}", file=err)
+        return code
+    return int(result) if isinstance(result, int) else ExitCode.OK
+
+
+def main() -> None:
+    argv = sys.argv[1:]
+    env = Environment(debug="--debug" in argv)
+    sys.exit(run(argv, env))

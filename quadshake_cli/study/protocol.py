@@ -1,0 +1,408 @@
+"""`Protocol`: everything a study needs, loaded from YAML and validated with one clear message.
+
+A protocol file may start from another with ``base: NAME`` and override some keys (deep merge).
+Errors name the file, the key path, what was found and what was expected.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from quadshake_cli.handshake.params import ParameterRanges, Range
+from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
+from quadshake_cli.paths import protocols_dir
+
+DEFAULT_PROTOCOL = "chappuis2024"
+PERTURBABLE = ("amplitude_cm", "frequency_hz", "stiffness")
+UNITS = {"amplitude_cm": "cm", "frequency_hz": "Hz", "stiffness": "N/m"}
+_MISSING = object()
+
+
+class ProtocolError(ValueError):
+    """A protocol file is missing, unreadable or invalid. str() is one line for the operator."""
+
+    def __init__(self, source: str, key: str, found: str, expected: str) -> None:
+        self.source, self.key, self.found, self.expected = source, key, found, expected
+        where = f"{source}: {key}" if key else source
+        super().__init__(f"{where}: found {found}, expected {expected}")
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, str):
+        return repr(value)
+    if isinstance(value, bool):
+        return f"{str(value).lower()} (a boolean)"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    if value is None:
+        return "nothing (null)"
+    return f"{value!r}"
+
+
+class _Section:
+    """Reads one mapping of the YAML, tracking its key path and the keys it has consumed."""
+
+    def __init__(self, data: Any, path: str, source: str) -> None:
+        if not isinstance(data, dict):
+            raise ProtocolError(source, path or "(top level)", _describe(data), "a mapping")
+        self.data, self.path, self.source = data, path, source
+        self.used: set[str] = set()
+
+    def key(self, name: str) -> str:
+        return f"{self.path}.{name}" if self.path else name
+
+    def fail(self, name: str, found: Any, expected: str) -> ProtocolError:
+        return ProtocolError(self.source, self.key(name), _describe(found), expected)
+
+    def raw(self, name: str, default: Any = _MISSING) -> Any:
+        self.used.add(name)
+        if name in self.data:
+            return self.data[name]
+        if default is _MISSING:
+            raise ProtocolError(self.source, self.key(name), "no value", "this key to be set")
+        return default
+
+    def section(self, name: str, optional: bool = False) -> _Section:
+        value = self.raw(name, {} if optional else _MISSING)
+        return _Section(value, self.key(name), self.source)
+
+    def number(
+        self,
+        name: str,
+        default: Any = _MISSING,
+        *,
+        unit: str = "",
+        low: float | None = None,
+        high: float | None = None,
+        positive: bool = False,
+        integer: bool = False,
+    ) -> float:
+        value = self.raw(name, default)
+        kind = "an integer" if integer else "a number"
+        what = f"{kind}{f' in {unit}' if unit else ''}"
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.fail(name, value, what)
+        if integer and not float(value).is_integer():
+            raise self.fail(name, value, what)
+        if not math.isfinite(value):
+            raise self.fail(name, value, f"a finite {kind[2:] if integer else 'number'}")
+        if positive and value <= 0:
+            raise self.fail(name, value, f"{what} greater than 0")
+        if low is not None and value < low:
+            raise self.fail(name, value, f"{what} of at least {low:g}")
+        if high is not None and value > high:
+            raise self.fail(name, value, f"{what} of at most {high:g}")
+        return int(value) if integer else float(value)
+
+    def choice(self, name: str, choices: tuple[str, ...], default: Any = _MISSING) -> str:
+        value = self.raw(name, default)
+        if value not in choices:
+            raise self.fail(name, value, "one of " + ", ".join(choices))
+        return value
+
+    def boolean(self, name: str, default: Any = _MISSING) -> bool:
+        value = self.raw(name, default)
+        if not isinstance(value, bool):
+            raise self.fail(name, value, "true or false")
+        return value
+
+    def text(self, name: str, default: Any = _MISSING) -> str:
+        value = self.raw(name, default)
+        if not isinstance(value, str) or not value.strip():
+            raise self.fail(name, value, "a non-empty text")
+        return value
+
+    def finish(self) -> None:
+        unknown = sorted(set(self.data) - self.used, key=str)
+        if unknown:
+            name = str(unknown[0])
+            known = ", ".join(sorted(self.used))
+            raise ProtocolError(self.source, self.key(name), "an unknown key", f"one of {known}")
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """A validated study protocol. Units: cm, Hz, N/m, s (see protocols/chappuis2024.yaml)."""
+
+    name: str
+    description: str
+    ranges: ParameterRanges
+    return_s: float
+    grasp_timeout_s: float
+    random_candidates: int
+    passive_stiffness: tuple[float, ...]
+    training_pairs: int
+    query: str
+    counterbalance: bool
+    ratings: tuple[str, ...]
+    validation_pairs: int
+    perturbations: dict[str, float]
+    controller: ControllerSettings
+    grasp: GraspSettings
+    learner: dict[str, Any]
+    source: str = "<memory>"
+    sha256: str = ""
+    mapping: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def n_candidates(self) -> int:
+        return self.random_candidates + len(self.passive_stiffness)
+
+    def learner_settings(self):
+        """The learner section as ``quadshake_cli.learning.LearnerSettings``."""
+        from quadshake_cli.learning import LearnerSettings
+
+        return LearnerSettings(**self.learner, query=self.query)
+
+    def with_overrides(self, **changes: Any) -> Protocol:
+        """A copy with dataclass fields replaced (e.g. a short test protocol)."""
+        from dataclasses import replace
+
+        return replace(self, **changes)
+
+
+def _range(section: _Section, name: str, unit: str, low_bound: float) -> Range:
+    sub = section.section(name)
+    low = sub.number("min", unit=unit, low=low_bound)
+    high = sub.number("max", unit=unit, low=low_bound)
+    sub.finish()
+    if low >= high:
+        raise ProtocolError(
+            section.source, sub.key("min"), f"min {low:g} ≥ max {high:g}", "min < max"
+        )
+    return Range(low, high)
+
+
+def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "") -> Protocol:
+    """Validate a parsed YAML mapping (after any ``base:`` merge) and build the Protocol."""
+    top = _Section(data, "", source)
+    name = top.text("name")
+    description = top.raw("description", "")
+    if not isinstance(description, str):
+        raise top.fail("description", description, "a text")
+    top.raw("base", None)
+
+    params = top.section("parameters")
+    amplitude = _range(params, "amplitude_cm", "cm", 0.0)
+    frequency = _range(params, "frequency_hz", "Hz", 0.0)
+    stiffness = _range(params, "stiffness", "N/m", 0.0)
+    params.finish()
+    if amplitude.high > 10.0:
+        raise ProtocolError(
+            source, "parameters.amplitude_cm.max", f"{amplitude.high:g}", "at most 10 cm (features)"
+        )
+    if frequency.high > 3.5:
+        raise ProtocolError(
+            source,
+            "parameters.frequency_hz.max",
+            f"{frequency.high:g}",
+            "at most 3.5 Hz (features)",
+        )
+
+    hs = top.section("handshake")
+    duration = hs.number("duration_s", unit="s", positive=True, high=60)
+    return_s = hs.number("return_s", 1.0, unit="s", positive=True, high=10)
+    timeout = hs.number("grasp_timeout_s", 60.0, unit="s", positive=True)
+    hs.finish()
+
+    cand = top.section("candidates")
+    n_random = cand.number("random", integer=True, low=0, high=1000)
+    passive = cand.raw("passive_stiffness", [])
+    if not isinstance(passive, list):
+        raise cand.fail("passive_stiffness", passive, "a list of stiffness values in N/m")
+    for i, k in enumerate(passive):
+        if isinstance(k, bool) or not isinstance(k, int | float):
+            raise ProtocolError(source, f"candidates.passive_stiffness[{i}]", _describe(k), "N/m")
+        if not stiffness.contains(float(k)):
+            raise ProtocolError(
+                source,
+                f"candidates.passive_stiffness[{i}]",
+                f"{k:g} N/m",
+                f"a stiffness within parameters.stiffness ({stiffness.low:g}–{stiffness.high:g} N/m)",
+            )
+    cand.finish()
+    n_candidates = n_random + len(passive)
+    if n_candidates < 2:
+        raise ProtocolError(
+            source, "candidates", f"{n_candidates} candidate(s)", "at least 2 to form a pair"
+        )
+
+    train = top.section("training")
+    max_pairs = n_candidates * (n_candidates - 1) // 2
+    pairs = train.number("pairs", integer=True, low=1)
+    if pairs > max_pairs:
+        raise train.fail(
+            "pairs",
+            pairs,
+            f"at most {max_pairs}, the number of distinct pairs of {n_candidates} candidates",
+        )
+    query = train.choice("query", ("random", "information_gain"), "random")
+    counterbalance = train.boolean("counterbalance", True)
+    train.finish()
+
+    opt = top.section("optimized")
+    ratings = opt.raw("rating", ["happy", "neutral", "displeased"])
+    if (
+        not isinstance(ratings, list)
+        or len(ratings) < 2
+        or not all(isinstance(r, str) and r for r in ratings)
+        or len(set(ratings)) != len(ratings)
+    ):
+        raise opt.fail("rating", ratings, "a list of at least 2 distinct labels")
+    opt.finish()
+
+    val = top.section("validation")
+    perturb_section = val.section("perturbations")
+    ranges_by_name = {"amplitude_cm": amplitude, "frequency_hz": frequency, "stiffness": stiffness}
+    perturbations: dict[str, float] = {}
+    for key in list(perturb_section.data):
+        if key not in PERTURBABLE:
+            continue
+        delta = perturb_section.number(key, unit=UNITS[key], positive=True)
+        span = ranges_by_name[key].span
+        if 2 * delta > span:
+            raise perturb_section.fail(
+                key,
+                delta,
+                f"at most {span / 2:g} {UNITS[key]} (half the range) so that one direction always fits",
+            )
+        perturbations[key] = delta
+    perturb_section.finish()
+    vpairs = val.number("pairs", integer=True, low=0)
+    if vpairs > 2 * len(perturbations):
+        raise val.fail(
+            "pairs", vpairs, f"at most {2 * len(perturbations)} (± for each perturbed parameter)"
+        )
+    val.finish()
+
+    ctl = top.section("controller")
+    controller = ControllerSettings(
+        rate_hz=ctl.number("rate_hz", 1000, unit="Hz", low=100, high=1000),
+        kd_ratio=ctl.number("kd_ratio", 0.02, unit="s", low=0, high=1),
+        kd_joint=ctl.number("kd_joint", 0.8, unit="N·m·s/rad", low=0, high=10),
+        waiting_stiffness=ctl.number(
+            "waiting_stiffness", stiffness.high, unit="N/m", low=stiffness.low, high=stiffness.high
+        ),
+    )
+    ctl.finish()
+
+    gr = top.section("grasp")
+    grasp = GraspSettings(
+        detector=gr.choice("detector", ("ratio", "deviation"), "ratio"),
+        threshold=gr.number("threshold", 1.5, low=1.01, high=100),
+        min_joints=gr.number("min_joints", 2, integer=True, low=1, high=3),
+        nominal_window_s=gr.number("nominal_window_s", 1.0, unit="s", positive=True, high=10),
+        settle_s=gr.number("settle_s", 1.0, unit="s", low=0, high=10),
+        debounce_s=gr.number("debounce_s", 0.02, unit="s", low=0, high=1),
+        floor_nm=gr.number("floor_nm", 0.05, unit="N·m", low=0, high=5),
+    )
+    gr.finish()
+
+    le = top.section("learner")
+    learner = {
+        "model": le.choice("model", ("linear", "ideal_point"), "linear"),
+        "beta": le.number("beta", 1.0, positive=True, high=1000),
+        "samples": le.number("samples", 100, integer=True, low=1, high=100_000),
+        "burnin": le.number("burnin", 200, integer=True, low=0, high=1_000_000),
+        "thin": le.number("thin", 20, integer=True, low=1, high=10_000),
+        "proposal_std": le.number("proposal_std", 0.05, positive=True, high=10),
+        "equal_answers": le.choice("equal_answers", ("ignore", "weak"), "ignore"),
+        "optimum": le.choice("optimum", ("candidates", "continuous"), "candidates"),
+    }
+    if learner["optimum"] == "continuous" and learner["model"] != "ideal_point":
+        raise le.fail(
+            "optimum", "continuous", "candidates, or model: ideal_point for a continuous optimum"
+        )
+    le.finish()
+    top.finish()
+
+    return Protocol(
+        name=name,
+        description=description.strip(),
+        ranges=ParameterRanges(amplitude, frequency, stiffness, duration),
+        return_s=return_s,
+        grasp_timeout_s=timeout,
+        random_candidates=n_random,
+        passive_stiffness=tuple(float(k) for k in passive),
+        training_pairs=pairs,
+        query=query,
+        counterbalance=counterbalance,
+        ratings=tuple(ratings),
+        validation_pairs=vpairs,
+        perturbations=perturbations,
+        controller=controller,
+        grasp=grasp,
+        learner=learner,
+        source=source,
+        sha256=sha256,
+        mapping=data,
+    )
+
+
+def _deep_merge(base: dict, override: dict) -> dict:
+    merged = dict(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = _deep_merge(merged[key], value)
+        else:
+            merged[key] = value
+    return merged
+
+
+def resolve_protocol_path(name_or_path: str | Path) -> Path:
+    """A file path as given, or the name of a protocol shipped in protocols/."""
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml") or path.exists():
+        return path
+    return protocols_dir() / f"{name_or_path}.yaml"
+
+
+def _read_mapping(path: Path, chain: tuple[Path, ...] = ()) -> tuple[dict, bytes]:
+    import yaml
+
+    source = str(path)
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise ProtocolError(source, "", "no such file", "a protocol YAML file") from None
+    except OSError as exc:
+        raise ProtocolError(
+            source, "", f"an unreadable file ({exc.strerror})", "a readable file"
+        ) from None
+    try:
+        data = yaml.safe_load(raw)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}" if mark else "somewhere"
+        raise ProtocolError(source, "", f"invalid YAML at {where}", "well-formed YAML") from None
+    if not isinstance(data, dict):
+        raise ProtocolError(source, "(top level)", _describe(data), "a mapping of sections")
+    base = data.get("base")
+    if base is not None:
+        if not isinstance(base, str):
+            raise ProtocolError(source, "base", _describe(base), "the name of another protocol")
+        base_path = resolve_protocol_path(base)
+        if base_path.resolve() in chain or base_path.resolve() == path.resolve():
+            raise ProtocolError(source, "base", repr(base), "no cycle of base protocols")
+        parent, _ = _read_mapping(base_path, (*chain, path.resolve()))
+        parent.pop("base", None)
+        data = _deep_merge(parent, data)
+    return data, raw
+
+
+def load_protocol(name_or_path: str | Path) -> Protocol:
+    """Load and validate a protocol by name (protocols/NAME.yaml) or path. Raises ProtocolError."""
+    path = resolve_protocol_path(name_or_path)
+    data, raw = _read_mapping(path)
+    return protocol_from_mapping(data, source=str(path), sha256=hashlib.sha256(raw).hexdigest())
+
+
+def list_protocols() -> list[Path]:
+    """The protocol files shipped with quadshake, by name."""
+    return sorted(protocols_dir().glob("*.yaml"))
