@@ -1,0 +1,140 @@
+"""Every metric of one performed handshake, from its Recording CSV (one row per 1 kHz step).
+
+Columns used (see quadshake_cli.hal.recording): ``state`` (waiting / shaking / returning), ``z_d_m``
+(commanded foot height on the shake axis, m), ``z_m`` (measured, m), ``hand_z_m`` (the hand's own
+motion, m, NaN where unknown), ``tau_*_nm`` (joint torques, N·m), ``dq_*_radps`` (joint rates, rad/s).
+Metrics are computed over the ``shaking`` window only.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from quadshake_cli.analysis import metrics as m
+from quadshake_cli.hal.recording import VECTOR_COLUMNS
+
+TORQUE_COLUMNS = VECTOR_COLUMNS["tau"]
+RATE_COLUMNS = VECTOR_COLUMNS["dq"]
+USED_COLUMNS = ("state", "z_d_m", "z_m", "hand_z_m", *TORQUE_COLUMNS, *RATE_COLUMNS)
+PASSIVE_PEAK_TO_PEAK_M = 1e-4  # a commanded trajectory that moves less than this is passive
+
+METRIC_KEYS = (
+    "shaking_s",
+    "is_passive_measured",
+    "amplitude_intended_m",
+    "amplitude_measured_m",
+    "frequency_intended_hz",
+    "frequency_measured_hz",
+    "frequency_zc_intended_hz",
+    "frequency_zc_measured_hz",
+    "frequency_flag",
+    "amplitude_error_pct",
+    "amplitude_error_signed_pct",
+    "frequency_error_pct",
+    "frequency_error_signed_pct",
+    "dtw_m",
+    "dtw_path_length",
+    "dtw_mean_m",
+    "plv",
+    "plv_phase_rad",
+    "plv_source",
+    "hand_amplitude_m",
+    "hand_frequency_hz",
+    "mean_abs_torque_nm",
+    "mean_abs_power_w",
+)
+
+
+class RecordingError(ValueError):
+    """A recording cannot be analysed (missing columns, no shaking window, bad values)."""
+
+
+def read_recording(path: Path):
+    """The columns of a Recording CSV that the metrics need, as a DataFrame."""
+    import pandas as pd
+
+    try:
+        return pd.read_csv(path, usecols=lambda c: c in USED_COLUMNS, engine="c")
+    except (OSError, ValueError, pd.errors.ParserError) as exc:
+        raise RecordingError(f"{path}: cannot read recording CSV ({exc})") from exc
+
+
+def handshake_metrics(frame, fs: float = 1000.0, is_passive: bool | None = None) -> dict:
+    """Every metric of one handshake from a Recording DataFrame sampled at ``fs`` Hz.
+
+    is_passive: whether the handshake was passive (a = f = 0); None infers it from the commanded
+    trajectory (peak-to-peak below 0.1 mm). Passive handshakes get NaN amplitude/frequency errors.
+    Keys are METRIC_KEYS: amplitudes m, frequencies Hz, errors %, DTW m (and its path length in
+    cells and D/|P| in m), PLV with ψ in rad and its source ("hand" where the hand's motion is known,
+    else "foot"), torque N·m, power W. Raises RecordingError when the frame cannot be analysed.
+    """
+    missing = [c for c in USED_COLUMNS if c not in frame.columns and c not in RATE_COLUMNS]
+    if missing:
+        raise RecordingError(f"missing columns: {', '.join(missing)}")
+    shaking = (frame["state"] == "shaking").to_numpy()
+    n = int(np.count_nonzero(shaking))
+    if n < int(0.5 * fs) + 2:
+        raise RecordingError(f"shaking window has {n} samples, need at least {int(0.5 * fs) + 2}")
+
+    def window(*columns: str) -> np.ndarray:
+        cols = [frame[c].to_numpy(dtype=float)[shaking] for c in columns]
+        return cols[0] if len(cols) == 1 else np.column_stack(cols)
+
+    z_d, z, hand = window("z_d_m"), window("z_m"), window("hand_z_m")
+    tau = window(*TORQUE_COLUMNS)
+    for name, arr in (("z_d_m", z_d), ("z_m", z), ("tau", tau)):
+        if not np.all(np.isfinite(arr)):
+            raise RecordingError(f"{name} has NaN or infinite values in the shaking window")
+    inferred = float(np.ptp(z_d)) < PASSIVE_PEAK_TO_PEAK_M
+    passive = inferred if is_passive is None else bool(is_passive)
+
+    intended = m.oscillation(z_d, fs)
+    measured = m.oscillation(z, fs)
+    errors = m.handshake_errors(intended, measured, passive)
+    cost, length = m.dtw_with_length(z_d, z)
+    hand_known = bool(np.all(np.isfinite(hand)))
+    human = hand if hand_known else z
+    plv_value, psi = m.plv(z_d, human, fs)
+    hand_osc = m.oscillation(hand, fs) if hand_known else None
+    power = float("nan")
+    if all(c in frame.columns for c in RATE_COLUMNS):
+        dq = window(*RATE_COLUMNS)
+        if np.all(np.isfinite(dq)):
+            power = m.mean_abs_power(tau, dq)
+    nan = float("nan")
+    return {
+        "shaking_s": n / fs,
+        "is_passive_measured": inferred,
+        "amplitude_intended_m": intended.amplitude_m,
+        "amplitude_measured_m": measured.amplitude_m,
+        "frequency_intended_hz": intended.frequency_hz,
+        "frequency_measured_hz": measured.frequency_hz,
+        "frequency_zc_intended_hz": intended.zero_crossing_hz,
+        "frequency_zc_measured_hz": measured.zero_crossing_hz,
+        "frequency_flag": (not passive) and (intended.disagrees or measured.disagrees),
+        "amplitude_error_pct": errors.amplitude_pct,
+        "amplitude_error_signed_pct": errors.amplitude_signed_pct,
+        "frequency_error_pct": errors.frequency_pct,
+        "frequency_error_signed_pct": errors.frequency_signed_pct,
+        "dtw_m": cost,
+        "dtw_path_length": length,
+        "dtw_mean_m": cost / length,
+        "plv": plv_value,
+        "plv_phase_rad": psi,
+        "plv_source": "hand" if hand_known else "foot",
+        "hand_amplitude_m": hand_osc.amplitude_m if hand_osc else nan,
+        "hand_frequency_hz": hand_osc.frequency_hz if hand_osc else nan,
+        "mean_abs_torque_nm": m.mean_abs_torque(tau),
+        "mean_abs_power_w": power,
+    }
+
+
+def recording_metrics(path: Path, fs: float = 1000.0, is_passive: bool | None = None) -> dict:
+    """handshake_metrics of the Recording CSV at ``path``; RecordingError names the file."""
+    frame = read_recording(path)
+    try:
+        return handshake_metrics(frame, fs, is_passive)
+    except RecordingError as exc:
+        raise RecordingError(f"{path}: {exc}") from exc
