@@ -27,3 +27,26 @@ network:
   watchdog_s: 0.02            # s without a valid LowState before the legs damp
   encrypt_crc: false          # plain CRC as Unitree's SDK sends by default
   tilt_limit_deg: 15.0        # deg, roll/pitch away from the sitting attitude before damping
+
+poses:
+  # The sitting pose is designed by inverse kinematics on a chosen base pose (hal/sim/posture.py), after the
+  # pose that a probe of PyBullet's A1 found stable (shared/specs/pybullet-notes.md, "sit30"): the rump rests
+  # on both rear thighs, the front-left foot is down near the midline, the FR paw is raised.
+  stand:
+    q_rad: [0.0, 0.8, -1.6]         # rad, (hip, thigh, calf) of every leg
+    trunk_height_m: 0.33            # m, trunk origin above the ground when spawned
+    settle_s: 0.5                   # s, standing still before sitting
+  sit:
+    pitch_deg: 30.0                 # deg, nose-up body pitch the pose is designed for (it settles lower)
+    trunk_height_m: 0.24            # m, trunk origin above the ground in the design
+    rear_feet_xy_m: [-0.10, 0.13]   # m, rear feet on the ground: x, |y| from the trunk origin
+    front_left_foot_xy_m: [0.17, 0.0]   # m, front-left foot on the ground: x, y from the trunk origin
+    duration_s: 2.0                 # s, smooth-step from standing to sitting
+  paw:
+    foot_trunk_m: [0.36, -0.15, -0.14]  # m, FR foot in the trunk frame (17 cm from the hip-roll axis)
+    duration_s: 1.0                 # s, smooth-step of the FR joints to the paw pose
+    hold_s: 1.5                     # s, under the Cartesian PD before the robot is ready
+  gains:
+    kp_nm_per_rad: 100.0            # N·m/rad, joint PD of the supporting legs (and the FR leg while posing)
+    kd_nms_per_rad: 2.0             # N·m·s/rad
+  min_support_margin_m: 0.04        # m, COM projection inside the contact polygon, checked after sitting

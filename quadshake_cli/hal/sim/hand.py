@@ -1,0 +1,268 @@
+"""The virtual hand: a simulated person who reaches for the paw, grasps it, shakes and lets go.
+
+Model (world frame, SI units), integrated at the control rate beside the physics:
+
+* The hand + forearm is a point mass m held by the arm, a spring–damper (k_arm, c_arm) towards the
+  person's intended hand position x_ref(t). The person carries their own arm's weight, except a share
+  ``load_share`` of it that rests on the paw.
+* Grasping closes a stiff grip, a spring–damper (k_grip, c_grip) between the hand and the foot; its
+  reaction is applied to the foot as an external force. Right after closing, the person takes hold:
+  x_ref glides ``grasp_pull_cm`` down (the little tug that loads the paw, and that trips the grasp rule).
+* The person's own motion: x_ref = anchor + A(t)·sin(φ + advance)·ẑ, with an adaptive-frequency
+  phase oscillator (Righetti et al. 2006 style) driven by the paw's vertical motion as the person
+  perceives it, ``delay_s`` late:  φ̇ = ω + K·F·cos φ,  ω̇ = K·F·cos φ + (ω_pref − ω)/τ_ω,
+  F = perceived motion / its running amplitude, K = entrainment·K_MAX. The person compensates part of
+  their delay (advance = anticipation·ω·delay). A passive person (amplitude 0) has no motion of their own.
+* When the robot stops shaking, the person notices ``delay_s`` later, stops, and lets go
+  ``release_after_s`` after that; the hand then leaves the paw.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+#: Largest phase-coupling gain (rad/s) at entrainment = 1: locks to ±1 Hz of the preferred frequency.
+K_MAX_RADPS = 4.0 * math.pi
+#: Time constant (s) pulling the oscillator's frequency back to the person's preference.
+FREQUENCY_MEMORY_S = 2.0
+#: Time constant (s) of the running mean / amplitude estimate of the perceived paw motion.
+PERCEPTION_S = 0.4
+#: Seconds over which the person's own amplitude ramps up, and down when stopping.
+RAMP_S = 0.3
+GRIP_CLOSE_S = 0.03  # s, grip stiffness ramps in
+PULL_S = 0.15  # s, the tug after grasping
+GRAVITY_MPS2 = 9.81
+
+IDLE, REACHING, HOLDING, GONE = "idle", "reaching", "holding", "gone"
+
+
+@dataclass(frozen=True)
+class HandParams:
+    """One person's hand, arm and habits.
+
+    preferred_frequency_hz: Hz; amplitude_cm: cm, 0 = passive; mass_kg: hand + forearm, kg;
+    stiffness_npm: arm stiffness, N/m; damping_nspm: arm damping, N·s/m; delay_s: sensorimotor delay,
+    s; entrainment: 0…1 share of K_MAX coupling; anticipation: 0…1 share of the delay compensated;
+    reach_after_s: s from the robot's ready cue to the start of the reach; reach_s: s the reach
+    takes; grasp_pull_cm: cm, downward tug when taking hold; load_share: 0…1 share of the hand's
+    weight left on the paw; grip_stiffness_npm / grip_damping_nspm: the grip, N/m, N·s/m;
+    release_after_s: s from noticing the stop to letting go.
+    """
+
+    preferred_frequency_hz: float = 1.6
+    amplitude_cm: float = 4.0
+    mass_kg: float = 1.5
+    stiffness_npm: float = 300.0
+    damping_nspm: float = 22.5
+    delay_s: float = 0.12
+    entrainment: float = 0.5
+    anticipation: float = 0.7
+    reach_after_s: float = 0.3
+    reach_s: float = 0.5
+    grasp_pull_cm: float = 2.0
+    load_share: float = 0.2
+    grip_stiffness_npm: float = 3000.0
+    grip_damping_nspm: float = 30.0
+    release_after_s: float = 0.2
+
+    @property
+    def is_passive(self) -> bool:
+        return self.amplitude_cm == 0.0
+
+    def as_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+    def with_preference(self, amplitude_cm: float, frequency_hz: float) -> HandParams:
+        """The same person preferring another amplitude (cm) and frequency (Hz)."""
+        from dataclasses import replace
+
+        return replace(self, amplitude_cm=amplitude_cm, preferred_frequency_hz=frequency_hz)
+
+    @classmethod
+    def sample(cls, rng: np.random.Generator, passive_share: float = 0.15) -> HandParams:
+        """A plausible person: frequency 1.2–3 Hz, amplitude 2–8 cm (0 with passive_share),
+        mass 1–2 kg, arm stiffness 100–600 N/m, damping 0.05–0.1 s × stiffness, delay 0.1–0.15 s."""
+        stiffness = float(rng.uniform(100.0, 600.0))
+        passive = bool(rng.random() < passive_share)
+        amplitude = 0.0 if passive else float(rng.uniform(2.0, 8.0))
+        return cls(
+            preferred_frequency_hz=float(rng.uniform(1.2, 3.0)),
+            amplitude_cm=amplitude,
+            mass_kg=float(rng.uniform(1.0, 2.0)),
+            stiffness_npm=stiffness,
+            damping_nspm=float(rng.uniform(0.05, 0.1)) * stiffness,
+            delay_s=float(rng.uniform(0.1, 0.15)),
+            entrainment=float(rng.uniform(0.2, 0.8)),
+            anticipation=float(rng.uniform(0.4, 1.0)),
+            reach_after_s=float(rng.uniform(0.2, 1.0)),
+            reach_s=float(rng.uniform(0.4, 0.8)),
+            grasp_pull_cm=float(rng.uniform(1.0, 3.0)),
+            load_share=float(rng.uniform(0.1, 0.3)),
+        )
+
+
+def _minimum_jerk(u: float) -> float:
+    u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
+    return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+
+
+class VirtualHand:
+    """The hand's state through one handshake; call :meth:`step` once per control step.
+
+    rest: where the hand waits before reaching (m, world); dt_s: step (s); rng: the trial-to-trial
+    variation (±5 % frequency and amplitude, the reach start).
+    """
+
+    def __init__(
+        self,
+        params: HandParams,
+        rest: tuple[float, float, float],
+        dt_s: float,
+        rng: np.random.Generator,
+    ) -> None:
+        self.params = params
+        self.dt_s = dt_s
+        self.state = IDLE
+        self.x = list(rest)
+        self.v = [0.0, 0.0, 0.0]
+        self._rest = tuple(rest)
+        self.freq_hz = params.preferred_frequency_hz * float(rng.uniform(0.95, 1.05))
+        self.amp_m = params.amplitude_cm / 100.0 * float(rng.uniform(0.95, 1.05))
+        self.reach_start_s = math.inf
+        self._reach_after = params.reach_after_s * float(rng.uniform(0.8, 1.2))
+        self.grasp_s: float | None = None
+        self.release_s: float | None = None
+        self._stop_seen_s = math.inf
+        self.anchor = (0.0, 0.0, 0.0)
+        self.ref = list(rest)
+        self.own_z_m = math.nan  # the person's own vertical motion, m, relative to the anchor
+        # oscillator
+        self.phase = 0.0
+        self.omega = 2.0 * math.pi * self.freq_hz
+        self._omega_pref = self.omega
+        self._gain = params.entrainment * K_MAX_RADPS
+        self._advance_share = params.anticipation * params.delay_s
+        n = max(1, round(params.delay_s / dt_s))
+        self._delay_line = [0.0] * n
+        self._delay_i = 0
+        self._mean = 0.0
+        self._power = 0.0
+        self._envelope = 0.0
+        self._shaking = False
+
+    # -- events from the robot -----------------------------------------------------------------
+    def cue(self, t_s: float) -> None:
+        """The robot is ready (paw up, detector armed): the person reaches a little later."""
+        if self.state == IDLE:
+            self.reach_start_s = t_s + self._reach_after
+
+    def robot_stopped(self, t_s: float) -> None:
+        """The robot has stopped shaking at t_s; the person notices delay_s later."""
+        self._stop_seen_s = min(self._stop_seen_s, t_s + self.params.delay_s)
+
+    @property
+    def attached(self) -> bool:
+        return self.state == HOLDING
+
+    # -- one control step ------------------------------------------------------------------------
+    def step(self, t_s: float, foot: tuple, foot_v: tuple) -> tuple[float, float, float] | None:
+        """Advance to t_s + dt; foot position (m) / velocity (m/s) in the world.
+
+        Returns the force (N, world) the hand puts on the foot this step, or None when not holding.
+        """
+        p = self.params
+        dt = self.dt_s
+        if self.state == IDLE:
+            if t_s >= self.reach_start_s:
+                self.state = REACHING
+                self.reach_start_s = t_s
+            return None
+        if self.state == REACHING:
+            u = _minimum_jerk((t_s - self.reach_start_s) / p.reach_s)
+            for i in range(3):
+                self.x[i] = self._rest[i] + (foot[i] - self._rest[i]) * u
+                self.ref[i] = self.x[i]
+            if u >= 1.0:
+                self.state = HOLDING
+                self.grasp_s = t_s
+                self.x = list(foot)
+                self.v = list(foot_v)
+                self.anchor = tuple(foot)
+                self.ref = list(foot)
+                self.own_z_m = 0.0
+                self._mean = foot[2]
+            return None
+        if self.state == GONE:
+            return None
+
+        held = t_s - self.grasp_s  # type: ignore[operator]
+        # perception: the paw's height, delay_s ago, around its running mean
+        line, i = self._delay_line, self._delay_i
+        seen = line[i]
+        line[i] = foot[2]
+        self._delay_i = (i + 1) % len(line)
+        if held < p.delay_s:
+            seen = self.anchor[2]
+        a = dt / PERCEPTION_S
+        self._mean += a * (seen - self._mean)
+        dev = seen - self._mean
+        self._power += a * (dev * dev - self._power)
+        scale = math.sqrt(2.0 * self._power)
+        drive = dev / scale if scale > 0.005 else dev / 0.005
+
+        # the person's own rhythm: starts after the tug, stops when the robot is seen to stop
+        stopping = t_s >= self._stop_seen_s
+        if not self._shaking and held >= PULL_S + p.delay_s:
+            self._shaking = True
+        if self._shaking:
+            target_env = 0.0 if stopping else 1.0
+            step_env = dt / RAMP_S
+            env = self._envelope
+            self._envelope = (
+                min(target_env, env + step_env)
+                if env < target_env
+                else max(target_env, env - step_env)
+            )
+            cos_phase = math.cos(self.phase)
+            coupling = self._gain * drive * cos_phase
+            self.phase += (self.omega + coupling) * dt
+            self.omega += (coupling + (self._omega_pref - self.omega) / FREQUENCY_MEMORY_S) * dt
+        own = self.amp_m * self._envelope * math.sin(self.phase + self.omega * self._advance_share)
+        pull = p.grasp_pull_cm / 100.0 * _minimum_jerk(held / PULL_S)
+        prev_ref_z = self.ref[2]
+        self.ref[0], self.ref[1] = self.anchor[0], self.anchor[1]
+        self.ref[2] = self.anchor[2] - pull + own
+        ref_vz = (self.ref[2] - prev_ref_z) / dt
+        self.own_z_m = own
+
+        # release
+        grip = min(1.0, held / GRIP_CLOSE_S)
+        if stopping:
+            since = t_s - self._stop_seen_s - p.release_after_s
+            if since > 0.0:
+                grip *= max(0.0, 1.0 - since / GRIP_CLOSE_S)
+                if grip <= 0.0:
+                    self.state = GONE
+                    self.release_s = t_s
+                    self.own_z_m = math.nan
+                    return None
+
+        # dynamics: semi-implicit Euler of the hand mass
+        kg, cg = p.grip_stiffness_npm * grip, p.grip_damping_nspm * grip
+        ka, ca = p.stiffness_npm, p.damping_nspm
+        x, v = self.x, self.v
+        force_on_foot = [0.0, 0.0, 0.0]
+        weight = p.load_share * p.mass_kg * GRAVITY_MPS2
+        inv_m = 1.0 / p.mass_kg
+        for k in range(3):
+            f_grip = kg * (foot[k] - x[k]) + cg * (foot_v[k] - v[k])
+            ref_v = ref_vz if k == 2 else 0.0
+            f_arm = ka * (self.ref[k] - x[k]) + ca * (ref_v - v[k])
+            f = f_grip + f_arm - (weight if k == 2 else 0.0)
+            v[k] += f * inv_m * dt
+            x[k] += v[k] * dt
+            force_on_foot[k] = -f_grip
+        return (force_on_foot[0], force_on_foot[1], force_on_foot[2])

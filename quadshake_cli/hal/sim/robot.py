@@ -1,0 +1,384 @@
+"""`SimRobot`: the `Robot` interface on PyBullet, with an optional virtual hand.
+
+The FR leg runs the shared handshake core (state machine → Cartesian PD → grasp detector on the
+commanded torques, which PyBullet does not report in torque mode); the other legs hold the sitting
+pose under joint PD. Everything steps at the controller's rate (1 kHz).
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+from quadshake_cli.hal.recording import STATES, Recording, RecordingBuffer
+from quadshake_cli.hal.robot import GraspTimeout, RobotFault, StateListener
+from quadshake_cli.hal.sim.hand import HandParams, VirtualHand
+from quadshake_cli.hal.sim.posture import (
+    GO1_TORQUE_LIMITS_12,
+    PoseSettings,
+    design,
+    glide,
+    raise_paw,
+    sit_down,
+    stand_up,
+    support_margin,
+)
+from quadshake_cli.hal.sim.world import SimWorld, quat_to_matrix, robots_dir, roll_pitch
+from quadshake_cli.handshake.controller import cartesian_pd
+from quadshake_cli.handshake.kinematics import HIP_ORIGIN_M
+from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
+from quadshake_cli.handshake.state_machine import (
+    DONE,
+    RETURNING,
+    WAITING,
+    HandshakeStateMachine,
+)
+
+#: Where the person's hand rests before reaching, relative to the paw (m, world): in front, lower.
+HAND_REST_OFFSET_M = (0.30, -0.05, -0.25)
+_STATE_INDEX = {name: i for i, name in enumerate(STATES)}
+
+
+class SimRobot:
+    """A simulated Go1 that gives its paw.
+
+    controller, grasp: the protocol's settings; return_s: s to glide back after shaking;
+    grasp_timeout_s: s of waiting before :class:`GraspTimeout`; hand: the person (None = nobody
+    grasps); seed / rng: trial-to-trial variation of the hand (rng wins if both are given);
+    gui: open PyBullet's viewer (and run in real time unless realtime=False);
+    restore_between: restore the sitting state saved by prepare() before every handshake (faster,
+    but hides drift accumulated over a session); tilt_limit_deg: base roll/pitch change from the
+    sitting attitude that stops the robot (RobotFault).
+    """
+
+    def __init__(
+        self,
+        controller: ControllerSettings | None = None,
+        grasp: GraspSettings | None = None,
+        return_s: float = 1.0,
+        grasp_timeout_s: float = 60.0,
+        hand: HandParams | None = None,
+        seed: int | None = None,
+        rng: np.random.Generator | None = None,
+        gui: bool = False,
+        realtime: bool | None = None,
+        poses: PoseSettings | None = None,
+        restore_between: bool = False,
+        tilt_limit_deg: float = 15.0,
+        urdf: Path | None = None,
+    ) -> None:
+        self.controller = controller or ControllerSettings()
+        self.grasp = grasp or GraspSettings()
+        self.return_s = return_s
+        self.grasp_timeout_s = grasp_timeout_s
+        self.hand = hand
+        self.rng = rng if rng is not None else np.random.default_rng(seed)
+        self.gui = gui
+        self.realtime = gui if realtime is None else realtime
+        self.pose_settings = poses or PoseSettings.from_yaml(robots_dir() / "go1.yaml")
+        self.poses = design(self.pose_settings)
+        self.restore_between = restore_between
+        self.tilt_limit_rad = math.radians(tilt_limit_deg)
+        self._urdf = urdf
+        self._world: SimWorld | None = None
+        self._stop = threading.Event()
+        self._prepared = False
+        self._sit_state: int | None = None
+        self.sit_attitude: tuple[float, float] | None = None
+        self.sit_position: tuple[float, float, float] | None = None
+        self.support_margin_m: float | None = None
+        self.sim_time_s = 0.0
+        self.last_hand: VirtualHand | None = None
+
+    # -- lifecycle ------------------------------------------------------------------------------
+    @property
+    def world(self) -> SimWorld:
+        if self._world is None:
+            self._world = SimWorld(gui=self.gui, dt_s=self.controller.dt_s, urdf=self._urdf)
+        return self._world
+
+    def __enter__(self) -> SimRobot:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def prepare(self) -> None:
+        """Stand, sit on the rear legs, raise the FR paw and hold it under the Cartesian PD."""
+        self._stop.clear()
+        w, ps, poses = self.world, self.pose_settings, self.poses
+        t0 = self._tick()
+        stand_up(w, poses, ps)
+        sit_down(w, poses, ps)
+        raise_paw(w, poses, ps)
+        steps = (
+            round(ps.stand_settle_s / w.dt_s)
+            + round(ps.sit_s / w.dt_s)
+            + round(ps.paw_s / w.dt_s)
+            + 3
+        )
+        n = round(ps.paw_hold_s / w.dt_s)
+        for _ in range(n):
+            self._hold_step(self.poses.p_nom, self.controller.waiting_stiffness)
+        self.sim_time_s += (steps + n) * w.dt_s
+        self._pace(t0, (steps + n) * w.dt_s)
+        origin, quat = w.trunk_pose()
+        self.sit_attitude = roll_pitch(quat)
+        self.sit_position = origin
+        self.support_margin_m = support_margin(w)
+        if self.support_margin_m < ps.min_support_margin_m:
+            raise RobotFault(
+                f"sitting pose unstable: COM {self.support_margin_m * 1000:.0f} mm inside the support "
+                f"polygon, need {ps.min_support_margin_m * 1000:.0f} mm"
+            )
+        self._sit_state = w.save()
+        self._prepared = True
+
+    def perform(self, handshake: Handshake, on_state: StateListener | None = None) -> Recording:
+        """Wait for the grasp, shake, return; the 1 kHz Recording of it (see hal/recording.py).
+
+        Raises GraspTimeout after grasp_timeout_s without a grasp (the paw stays at its waiting
+        pose), RobotFault if the base tilts past the limit or stop() was called.
+        """
+        if not self._prepared:
+            self.prepare()
+        if self.restore_between and self._sit_state is not None:
+            self.world.restore(self._sit_state)
+        return self._run(handshake, on_state)
+
+    def relax(self) -> None:
+        """Lower the paw to the ground and sit with four feet down."""
+        if self._world is None or not self._prepared:
+            return
+        q, _ = self._world.joint_states()
+        glide(self._world, tuple(q), self.poses.sit, self.pose_settings.paw_s, self.pose_settings)
+        self._prepared = False
+
+    def stop(self) -> None:
+        """Ask the control loop to damp the legs and end the handshake (thread-safe, idempotent)."""
+        self._stop.set()
+
+    def close(self) -> None:
+        """Disconnect from PyBullet."""
+        if self._world is not None:
+            self._world.close()
+            self._world = None
+        self._prepared = False
+
+    # -- the 1 kHz loop -------------------------------------------------------------------------
+    def _hold_step(self, p_d, stiffness: float) -> None:
+        w = self.world
+        q, dq = w.joint_states()
+        tau = self._support_torques(q, dq)
+        out = cartesian_pd(
+            (q[0], q[1], q[2]), (dq[0], dq[1], dq[2]), p_d, stiffness, self.controller
+        )
+        tau[0], tau[1], tau[2] = out.tau
+        w.step(tau)
+
+    def _support_torques(self, q: list[float], dq: list[float]) -> list[float]:
+        """Joint PD towards the sitting pose on FL, RR, RL; zeros for FR (N·m, clamped)."""
+        kp, kd = self.pose_settings.kp_nm_per_rad, self.pose_settings.kd_nms_per_rad
+        target, lim = self.poses.paw, GO1_TORQUE_LIMITS_12
+        tau = [0.0, 0.0, 0.0]
+        for i in range(3, 12):
+            t = kp * (target[i] - q[i]) - kd * dq[i]
+            tau.append(-lim[i] if t < -lim[i] else (lim[i] if t > lim[i] else t))
+        return tau
+
+    def _damp(self, steps: int = 200) -> None:
+        w = self.world
+        for _ in range(steps):
+            _, dq = w.joint_states()
+            w.step([-2.0 * d for d in dq])
+        self._prepared = False
+
+    def _tick(self) -> float:
+        return time.perf_counter()
+
+    def _pace(self, t0: float, sim_s: float) -> None:
+        if self.realtime:
+            lag = t0 + sim_s - time.perf_counter()
+            if lag > 0:
+                time.sleep(lag)
+
+    def _run(self, handshake: Handshake, on_state: StateListener | None) -> Recording:
+        w = self.world
+        pb, cid, body = w.pb, w.cid, w.robot
+        ctrl = self.controller
+        dt = ctrl.dt_s
+        p_nom = self.poses.p_nom
+        sm = HandshakeStateMachine(handshake, p_nom, ctrl, self.grasp, self.return_s)
+        hx, hy, hz = HIP_ORIGIN_M["FR"]
+        com = w.com_offset
+        joints = w.joints
+        calf = w.calf_link["FR"]
+        torque_mode, world_frame = pb.TORQUE_CONTROL, pb.WORLD_FRAME
+        get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
+        get_pose, get_vel = pb.getBasePositionAndOrientation, pb.getBaseVelocity
+        apply_force, step_sim = pb.applyExternalForce, pb.stepSimulation
+        roll0, pitch0 = self.sit_attitude or (0.0, 0.0)
+        tilt_limit = self.tilt_limit_rad
+
+        hand = None
+        if self.hand is not None:
+            origin, quat = w.trunk_pose()
+            foot = self._foot_world(origin, quat, p_nom)
+            rest = tuple(foot[i] + HAND_REST_OFFSET_M[i] for i in range(3))
+            hand = VirtualHand(self.hand, rest, dt, self.rng)
+        self.last_hand = hand
+
+        timeout_steps = round(self.grasp_timeout_s / dt)
+        est = round((self.grasp.settle_s + self.grasp.nominal_window_s + 2.0) / dt)
+        buf = RecordingBuffer(
+            est + round((handshake.duration_s + self.return_s) / dt) + 10, ctrl.rate_hz
+        )
+        append = buf.append
+        state = WAITING
+        if on_state is not None:
+            on_state(state)
+        cued = False
+        hand_z0: float | None = None
+        step_i = 0
+        nan3 = (math.nan, math.nan, math.nan)
+        t_wall0 = time.perf_counter()
+        sim0 = self.sim_time_s
+        kp_s, kd_s = self.pose_settings.kp_nm_per_rad, self.pose_settings.kd_nms_per_rad
+        q_sit, lim = self.poses.paw, GO1_TORQUE_LIMITS_12
+        while True:
+            if self._stop.is_set():
+                self._damp()
+                raise RobotFault("stopped: the legs are damped")
+            states = get_states(body, joints, physicsClientId=cid)
+            q = [s[0] for s in states]
+            dq = [s[1] for s in states]
+            pos, quat = get_pose(body, physicsClientId=cid)
+            rot = quat_to_matrix(quat)
+            roll, pitch = roll_pitch(quat)
+            if abs(roll - roll0) > tilt_limit or abs(pitch - pitch0) > tilt_limit:
+                self._damp()
+                raise RobotFault(
+                    f"base tilted {math.degrees(roll - roll0):.1f}° roll, "
+                    f"{math.degrees(pitch - pitch0):.1f}° pitch from sitting: the legs are damped"
+                )
+            target = sm.target()
+            q_fr, dq_fr = (q[0], q[1], q[2]), (dq[0], dq[1], dq[2])
+            out = cartesian_pd(q_fr, dq_fr, target.p_d, target.stiffness, ctrl)
+            tau = list(out.tau)
+            for i in range(3, 12):
+                t = kp_s * (q_sit[i] - q[i]) - kd_s * dq[i]
+                tau.append(-lim[i] if t < -lim[i] else (lim[i] if t > lim[i] else t))
+
+            t_s = step_i * dt
+            hand_leg = nan3
+            hand_z = math.nan
+            axis_pitch = sm.pitch_rad if state != WAITING else pitch
+            ax, az = -math.sin(axis_pitch), math.cos(axis_pitch)
+            p_d, p = target.p_d, out.p
+            z_d = ax * (p_d[0] - p_nom[0]) + az * (p_d[2] - p_nom[2])
+            z = ax * (p[0] - p_nom[0]) + az * (p[2] - p_nom[2])
+            if hand is not None:
+                # foot in the world: trunk origin + R (hip + p); velocity: base + ω × r + R v
+                px, py, pz = out.p
+                bx, by, bz = hx + px, hy + py, hz + pz
+                rx, ry, rz = bx - com[0], by - com[1], bz - com[2]  # from the trunk COM
+                wr = [rot[i][0] * rx + rot[i][1] * ry + rot[i][2] * rz for i in range(3)]
+                foot = (pos[0] + wr[0], pos[1] + wr[1], pos[2] + wr[2])
+                lin, ang = get_vel(body, physicsClientId=cid)
+                vx, vy, vz = out.v
+                foot_v = (
+                    lin[0]
+                    + ang[1] * wr[2]
+                    - ang[2] * wr[1]
+                    + rot[0][0] * vx
+                    + rot[0][1] * vy
+                    + rot[0][2] * vz,
+                    lin[1]
+                    + ang[2] * wr[0]
+                    - ang[0] * wr[2]
+                    + rot[1][0] * vx
+                    + rot[1][1] * vy
+                    + rot[1][2] * vz,
+                    lin[2]
+                    + ang[0] * wr[1]
+                    - ang[1] * wr[0]
+                    + rot[2][0] * vx
+                    + rot[2][1] * vy
+                    + rot[2][2] * vz,
+                )
+                force = hand.step(t_s, foot, foot_v)
+                if force is not None:
+                    apply_force(body, calf, force, foot, world_frame, physicsClientId=cid)
+                if hand.state != "idle":
+                    # hand in the leg frame: R^T (x − foot) + p
+                    d = (hand.x[0] - foot[0], hand.x[1] - foot[1], hand.x[2] - foot[2])
+                    hand_leg = (
+                        px + rot[0][0] * d[0] + rot[1][0] * d[1] + rot[2][0] * d[2],
+                        py + rot[0][1] * d[0] + rot[1][1] * d[1] + rot[2][1] * d[2],
+                        pz + rot[0][2] * d[0] + rot[1][2] * d[1] + rot[2][2] * d[2],
+                    )
+                    if hand.attached:
+                        # the person's own (intended) vertical motion, from where the paw was grasped
+                        if hand_z0 is None:
+                            hand_z0 = z
+                        hand_z = hand_z0 + hand.ref[2] - hand.anchor[2]
+            set_motors(body, joints, torque_mode, forces=tau, physicsClientId=cid)
+            step_sim(physicsClientId=cid)
+
+            append(
+                t_s,
+                _STATE_INDEX.get(state, 2),
+                p_d,
+                p,
+                out.v,
+                q_fr,
+                dq_fr,
+                out.tau,
+                z_d,
+                z,
+                pitch,
+                hand_leg,
+                hand_z,
+            )
+            step_i += 1
+
+            new = sm.advance(out.tau, pitch)
+            if not cued and sm.detector.ready and hand is not None:
+                hand.cue(step_i * dt)
+                cued = True
+            if new != state:
+                if new == RETURNING and hand is not None:
+                    hand.robot_stopped(step_i * dt)
+                state = new
+                if on_state is not None:
+                    on_state(state)
+                if state == DONE:
+                    break
+            if state == WAITING and step_i >= timeout_steps:
+                self.sim_time_s = sim0 + step_i * dt
+                raise GraspTimeout(f"no grasp detected in {self.grasp_timeout_s:g} s of waiting")
+            if self.realtime and step_i % 20 == 0:
+                self._pace(t_wall0, step_i * dt)
+        self.sim_time_s = sim0 + step_i * dt
+        meta = {
+            "backend": "sim",
+            "handshake": handshake.as_dict(),
+            "grasp_detector": self.grasp.detector,
+            "wall_s": time.perf_counter() - t_wall0,
+        }
+        if hand is not None:
+            meta["hand"] = hand.params.as_dict()
+            meta["hand_grasp_s"] = hand.grasp_s
+            meta["hand_release_s"] = hand.release_s
+        return buf.recording(sm.grasp_s, meta)
+
+    def _foot_world(self, origin, quat, p_leg) -> tuple[float, float, float]:
+        rot = quat_to_matrix(quat)
+        hx, hy, hz = HIP_ORIGIN_M["FR"]
+        b = (hx + p_leg[0], hy + p_leg[1], hz + p_leg[2])
+        return tuple(origin[i] + sum(rot[i][j] * b[j] for j in range(3)) for i in range(3))  # type: ignore[return-value]
