@@ -47,3 +47,73 @@ def protocol_table(p: Protocol) -> Table:
     for name, value in rows:
         table.add_row(name, value)
     return table
+
+
+def session_tables(summary: dict) -> list:
+    """`session show`: the session's facts, its trials with answers, its beliefs and optimum."""
+    facts = Table(title=f"Subject {summary['subject']}", show_header=False)
+    facts.add_column("key")
+    facts.add_column("value")
+    meta = summary["metadata"]
+    for key, value in (
+        ("status", summary["status"]),
+        ("pilot / simulated", f"{summary['pilot']} / {summary['simulated']}"),
+        ("backend", summary["backend"]),
+        ("seed", str(summary["seed"])),
+        ("started", summary["started_at"]),
+        ("group, age, operator", f"{meta.get('group')}, {meta.get('age')}, {meta.get('operator')}"),
+        (
+            "protocol",
+            f"{summary['protocol'].get('name')} (sha256 {summary['protocol_sha256'][:12]})",
+        ),
+        ("rating", str(summary["rating"])),
+        (
+            "validation",
+            f"{summary['validation']['optimized_wins']}/{summary['validation']['pairs']} won by the optimum",
+        ),
+    ):
+        facts.add_row(key, value)
+    trials = Table(title="Trials")
+    for column in ("trial", "phase", "A / O", "B", "answer", "recordings"):
+        trials.add_column(column)
+    for t in summary["trials"]:
+        hs = t["handshakes"]
+        first = hs.get("A") or hs.get("O")
+
+        def label(h):
+            return (
+                "—"
+                if h is None
+                else f"{h['amplitude_cm']:g} cm {h['frequency_hz']:g} Hz k {h['stiffness']:g}"
+            )
+
+        trials.add_row(
+            t["trial"],
+            t["phase"],
+            label(first),
+            label(hs.get("B")),
+            str(t["answer"]),
+            str(len(t["recordings"])),
+        )
+    out = [facts, trials]
+    if summary["beliefs"]:
+        beliefs = Table(title="Belief after each answer (best candidate)")
+        for column in ("answers", "mean", "amplitude cm", "frequency Hz", "stiffness N/m"):
+            beliefs.add_column(column)
+        for b in summary["beliefs"]:
+            best = b["best"]
+            beliefs.add_row(
+                str(b["answers"]),
+                " ".join(f"{x:+.2f}" for x in b["mean"]),
+                f"{best['amplitude_cm']:.1f}",
+                f"{best['frequency_hz']:.2f}",
+                f"{best['stiffness']:.0f}",
+            )
+        out.append(beliefs)
+    if summary["optimum"]:
+        h = summary["optimum"]["handshake"]
+        out.append(
+            f"optimum: {h['amplitude_cm']:g} cm, {h['frequency_hz']:g} Hz, k {h['stiffness']:g} N/m "
+            f"({summary['optimum'].get('model')}, {summary['optimum'].get('mode')})"
+        )
+    return out

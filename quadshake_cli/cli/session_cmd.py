@@ -2,8 +2,274 @@
 
 from __future__ import annotations
 
+import secrets
+from pathlib import Path
+
 import typer
+
+from quadshake_cli.cli.environment import Environment, env_of
 
 app = typer.Typer(
     help="Run a subject's session at the bench and look at records.", no_args_is_help=True
 )
+
+GROUPS = {"f": "female", "m": "male", "x": "undisclosed"}
+
+SESSIONS_DIR = typer.Option(Path("sessions"), "--sessions-dir", help="Folder of subject records.")
+BACKEND = typer.Option("sim", "--backend", help="sim (PyBullet, default) or go1 (UDP).")
+VIRTUAL = typer.Option(
+    None, "--virtual-subject", help="A virtual subject with this seed answers (pilot data)."
+)
+NO_INPUT = typer.Option(False, "--no-input", help="Never prompt; fail if an answer is missing.")
+GUI = typer.Option(False, "--gui", help="Open the PyBullet viewer (sim backend).")
+ROBOT_IP = typer.Option(None, "--robot-ip", help="The Go1's address (go1 backend; no default).")
+ROBOT_PORT = typer.Option(None, "--robot-port", help="The Go1's UDP port (go1 backend).")
+
+
+def _ask_line(env: Environment, prompt: str) -> str:
+    env.message(prompt)
+    line = env.input_stream().readline()
+    if line == "":
+        from quadshake_cli.study.errors import MissingAnswer
+
+        raise MissingAnswer(f"no answer to {prompt!r} (input ended); give it as an option")
+    return line.strip()
+
+
+def _metadata(
+    env: Environment,
+    group: str | None,
+    age: int | None,
+    operator: str | None,
+    consent: bool | None,
+    unattended: bool,
+    virtual: bool,
+) -> dict:
+    from quadshake_cli.study.errors import MissingAnswer, StudyError
+
+    if group is None:
+        if virtual or unattended:
+            group = "undisclosed"
+        else:
+            while group not in GROUPS.values():
+                key = _ask_line(
+                    env, "group for the tables: [f] female  [m] male  [x] prefer not to say"
+                )
+                group = GROUPS.get(key.lower()[:1])
+    elif group not in GROUPS.values():
+        raise StudyError(f"--group {group!r}: use female, male or undisclosed")
+    if age is None and not (virtual or unattended):
+        text = _ask_line(env, "age in years (empty: not given)")
+        age = int(text) if text.isdigit() else None
+    if operator is None and not (virtual or unattended):
+        operator = _ask_line(env, "operator initials") or None
+    if consent is None:
+        if virtual:
+            consent = True
+        elif unattended:
+            raise MissingAnswer("consent not confirmed: give --consent (or use --virtual-subject)")
+        else:
+            consent = _ask_line(env, "consent form signed? [y/n]").lower().startswith("y")
+    if not consent:
+        raise StudyError("consent not confirmed: a session needs the subject's signed consent")
+    return {
+        "group": group,
+        "age": age,
+        "operator": operator,
+        "consent": True,
+        "consent_note": "virtual subject" if virtual else "confirmed by the operator",
+    }
+
+
+def _responder(env: Environment, virtual_subject: int | None, no_input: bool, protocol):
+    from quadshake_cli.study.responders import KeyboardResponder, VirtualSubject
+
+    if virtual_subject is not None:
+        return VirtualSubject(virtual_subject, protocol.ranges)
+    return KeyboardResponder(env.input_stream(), no_input=no_input)
+
+
+def _run(env: Environment, runner, records) -> None:
+    from quadshake_cli.cli.session_screen import SessionScreen
+
+    with SessionScreen(env.err()) as screen:
+        runner.view = screen
+        session = runner.run()
+    s = session.summary()
+    env.data(
+        f"subject {s['subject']}: {s['status']}; optimum {s['optimum']['handshake'] if s['optimum'] else '—'}; "
+        f"rating {s['rating']}; validation {s['validation']['optimized_wins']}/{s['validation']['pairs']} "
+        f"won by the optimum; records in {records.path}"
+    )
+
+
+def _backend_options(backend, gui, robot_ip, robot_port, hand, seed):
+    from quadshake_cli.study.backends import BackendOptions
+
+    return BackendOptions(
+        backend=backend, gui=gui, robot_ip=robot_ip, robot_port=robot_port, hand=hand, seed=seed
+    )
+
+
+@app.command()
+def start(
+    ctx: typer.Context,
+    subject: str = typer.Option(
+        ..., "--subject", help="Subject ID, e.g. 07 (letters, digits, - _)."
+    ),
+    protocol: str = typer.Option("chappuis2024", "--protocol", help="Protocol name or YAML file."),
+    backend: str = BACKEND,
+    sessions_dir: Path = SESSIONS_DIR,
+    operator: str = typer.Option(None, "--operator", help="Operator initials."),
+    seed: int = typer.Option(None, "--seed", help="Seed of the subject's candidates and orders."),
+    group: str = typer.Option(
+        None, "--group", help="female, male or undisclosed (for the tables)."
+    ),
+    age: int = typer.Option(None, "--age", help="Age in years."),
+    consent: bool = typer.Option(
+        None, "--consent/--no-consent", help="The consent form is signed."
+    ),
+    virtual_subject: int = VIRTUAL,
+    no_input: bool = NO_INPUT,
+    gui: bool = GUI,
+    robot_ip: str = ROBOT_IP,
+    robot_port: int = ROBOT_PORT,
+) -> None:
+    """Run a new subject's session: training pairs, the optimized handshake, validation pairs."""
+    from quadshake_cli.study.backends import robot_factory
+    from quadshake_cli.study.protocol import load_protocol
+    from quadshake_cli.study.records import SessionRecords
+    from quadshake_cli.study.runner import SessionRunner
+
+    env = env_of(ctx)
+    p = load_protocol(protocol)
+    records = SessionRecords(sessions_dir, subject)
+    if records.path.exists():
+        records.create()  # raises SessionExists with the resume hint
+    seed = secrets.randbelow(2**31) if seed is None else seed
+    responder = _responder(env, virtual_subject, no_input, p)
+    hand = getattr(responder, "hand", None) if backend == "sim" else None
+    if backend == "sim" and hand is None:
+        import numpy as np
+
+        from quadshake_cli.hal.sim.hand import HandParams
+
+        hand = HandParams.sample(np.random.default_rng([seed, 0x4A1D]))
+    make_robot = robot_factory(p, _backend_options(backend, gui, robot_ip, robot_port, hand, seed))
+    metadata = _metadata(env, group, age, operator, consent, no_input, virtual_subject is not None)
+    if virtual_subject is not None:
+        metadata["virtual_subject_seed"] = virtual_subject
+    runner = SessionRunner(records, make_robot, responder)
+    runner.start(p, seed=seed, backend=backend, metadata=metadata, simulated=backend == "sim")
+    env.message(f"subject {subject}: seed {seed}, records in {records.path}")
+    _run(env, runner, records)
+
+
+@app.command()
+def resume(
+    ctx: typer.Context,
+    subject: str = typer.Option(..., "--subject", help="The subject to continue."),
+    backend: str = BACKEND,
+    sessions_dir: Path = SESSIONS_DIR,
+    virtual_subject: int = VIRTUAL,
+    no_input: bool = NO_INPUT,
+    gui: bool = GUI,
+    robot_ip: str = ROBOT_IP,
+    robot_port: int = ROBOT_PORT,
+) -> None:
+    """Continue an interrupted session at its first unanswered trial (the robot is prepared again)."""
+    from quadshake_cli.study.backends import robot_factory
+    from quadshake_cli.study.records import SessionRecords
+    from quadshake_cli.study.runner import SessionRunner
+
+    env = env_of(ctx)
+    records = SessionRecords(sessions_dir, subject).require()
+    runner = SessionRunner(records, lambda: None, None)  # type: ignore[arg-type]
+    runner.resume(backend)
+    p = runner.protocol
+    responder = _responder(env, virtual_subject, no_input, p)
+    hand = getattr(responder, "hand", None) if backend == "sim" else None
+    if backend == "sim" and hand is None:
+        import numpy as np
+
+        from quadshake_cli.hal.sim.hand import HandParams
+
+        hand = HandParams.sample(np.random.default_rng([runner.session.seed, 0x4A1D]))
+    runner.responder = responder
+    runner.make_robot = robot_factory(
+        p, _backend_options(backend, gui, robot_ip, robot_port, hand, runner.session.seed)
+    )
+    answered = sum(runner.session.summary()["answers"].values())
+    env.message(f"subject {subject}: resuming after {answered} answers, records in {records.path}")
+    _run(env, runner, records)
+
+
+@app.command("list")
+def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
+    """Every subject in the sessions folder: status, date, backend, pilot flag, answers."""
+    from rich.table import Table
+
+    from quadshake_cli.study.errors import StudyError
+    from quadshake_cli.study.records import SessionRecords
+    from quadshake_cli.study.session import Session
+
+    env = env_of(ctx)
+    table = Table(title=f"Sessions in {sessions_dir}")
+    for column in ("subject", "status", "date", "backend", "pilot", "answers"):
+        table.add_column(column)
+    folders = (
+        sorted(p for p in Path(sessions_dir).iterdir() if p.is_dir())
+        if Path(sessions_dir).is_dir()
+        else []
+    )
+    for folder in folders:
+        try:
+            records = SessionRecords(sessions_dir, folder.name).require()
+            s = Session.from_events(records.events()).summary()
+        except (StudyError, ValueError, KeyError) as exc:
+            table.add_row(folder.name, "unreadable", "", "", "", str(exc)[:40])
+            continue
+        answers = "/".join(str(v) for v in s["answers"].values())
+        table.add_row(
+            s["subject"],
+            s["status"],
+            s["started_at"][:16].replace("T", " "),
+            s["backend"],
+            "yes" if s["pilot"] else "no",
+            answers,
+        )
+    env.out().print(table)
+
+
+@app.command()
+def show(
+    ctx: typer.Context,
+    subject: str = typer.Argument(..., help="Subject ID."),
+    sessions_dir: Path = SESSIONS_DIR,
+) -> None:
+    """One session: trials, answers, belief, optimum, rating."""
+    from quadshake_cli.cli.render import session_tables
+    from quadshake_cli.study.records import SessionRecords
+    from quadshake_cli.study.session import Session
+
+    records = SessionRecords(sessions_dir, subject).require()
+    summary = Session.from_events(records.events()).summary()
+    console = env_of(ctx).out()
+    for renderable in session_tables(summary):
+        console.print(renderable)
+
+
+@app.command()
+def refit(
+    ctx: typer.Context,
+    subject: str = typer.Argument(..., help="Subject ID."),
+    model: str = typer.Option("ideal-point", "--model", help="linear or ideal-point."),
+    sessions_dir: Path = SESSIONS_DIR,
+) -> None:
+    """Refit a session's training answers under another model and print that model's optimum."""
+    from quadshake_cli.study.records import SessionRecords
+    from quadshake_cli.study.refit import refit_session
+
+    records = SessionRecords(sessions_dir, subject).require()
+    result = refit_session(records, model)
+    env_of(ctx).data(result.describe())

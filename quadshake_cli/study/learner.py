@@ -1,0 +1,127 @@
+"""The study's use of the learning package: beliefs rebuilt from answers, the next pair, the optimum.
+
+Every belief is rebuilt from the answers so far with a Generator seeded by (subject seed, number of
+answers): after an undo or a resume, the belief is exactly the one an uninterrupted session had.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from quadshake_cli.handshake.params import Handshake, ParameterRanges
+
+SEED_BELIEF, SEED_QUERY = 7, 11
+ANSWER_CODES = {"A": 0, "B": 1, "equal": None}
+PARAMETERS = ("amplitude_cm", "frequency_hz", "stiffness")
+UNITS = {"amplitude_cm": "cm", "frequency_hz": "Hz", "stiffness": "N/m"}
+
+
+class StudyLearner:
+    """settings: learning.LearnerSettings; candidates: the subject's handshakes; seed: the subject's."""
+
+    def __init__(
+        self, settings, ranges: ParameterRanges, candidates: list[Handshake], seed: int
+    ) -> None:
+        from quadshake_cli.learning import features
+
+        self.settings = settings
+        self.ranges = ranges
+        self.candidates = candidates
+        self.seed = seed
+        self.candidate_features = features(candidates, ranges)
+
+    def _belief_class(self):
+        from quadshake_cli.learning import IdealPointBelief, LinearBelief
+
+        return IdealPointBelief if self.settings.model == "ideal_point" else LinearBelief
+
+    def belief(self, answers: list[tuple[Handshake, Handshake, str]]):
+        """The belief after these (A, B, answer) triples, answer in A / B / equal."""
+        from quadshake_cli.learning import Answer
+
+        s = self.settings
+        rng = np.random.default_rng([self.seed, SEED_BELIEF, len(answers)])
+        belief = self._belief_class()(
+            3,
+            rng,
+            samples=s.samples,
+            burnin=s.burnin,
+            thin=s.thin,
+            beta=s.beta,
+            proposal_std=s.proposal_std,
+            equal_answers=s.equal_answers,
+        )
+        for a, b, answer in answers:
+            belief.add(Answer.from_handshakes(a, b, ANSWER_CODES[answer], self.ranges))
+        return belief
+
+    def next_pair(self, belief, asked: set[frozenset], trial: int) -> tuple[int, int]:
+        """Indices of the next pair of candidates (never one already asked while others remain)."""
+        from quadshake_cli.learning import select_query
+
+        rng = np.random.default_rng([self.seed, SEED_QUERY, trial])
+        pairs = [tuple(sorted(p)) for p in asked]
+        i, j = select_query(self.settings.query, belief, self.candidate_features, pairs, rng)
+        return int(i), int(j)
+
+    def optimum(self, belief) -> tuple[Handshake, dict[str, Any]]:
+        """The handshake to show in phase 2 and what the learner says about it."""
+        from quadshake_cli.learning import optimum
+
+        result = optimum(belief, self.candidate_features, self.ranges, mode=self.settings.optimum)
+        a, f, k = (float(v) for v in result.parameters)
+        duration = self.ranges.duration_s
+        if self.settings.optimum == "candidates":
+            handshake = self.candidates[int(result.index)]
+        else:
+            handshake = Handshake(round(a, 1), round(f, 2), float(round(k)), duration)
+            handshake = handshake.validated(self.ranges)
+        details: dict[str, Any] = {"mode": self.settings.optimum, "model": self.settings.model}
+        if getattr(result, "index", None) is not None:
+            details["candidate"] = int(result.index)
+        intervals = getattr(result, "intervals", None)
+        if intervals is not None:
+            details["interval90"] = {
+                name: [float(lo), float(hi)]
+                for name, (lo, hi) in zip(PARAMETERS, intervals, strict=True)
+            }
+        return handshake, details
+
+    def summary(self, belief) -> dict[str, Any]:
+        """What a belief event records: the mean direction / ideal point and the current best."""
+        from quadshake_cli.learning import optimum
+
+        out: dict[str, Any] = {"mean": [float(x) for x in np.atleast_1d(belief.mean)]}
+        best = optimum(belief, self.candidate_features, self.ranges, mode="candidates")
+        out["best_candidate"] = int(best.index)
+        out["best"] = dict(zip(PARAMETERS, (float(v) for v in best.parameters), strict=True))
+        if self.settings.model == "ideal_point":
+            from quadshake_cli.learning import parameters
+
+            out["ideal_point"] = dict(
+                zip(
+                    PARAMETERS,
+                    (float(v) for v in parameters(belief.mean_ideal_point, self.ranges)),
+                    strict=True,
+                )
+            )
+        return out
+
+    def display(self, event: dict[str, Any]) -> list[tuple[str, str]]:
+        """Rows for the operator's screen: per parameter, the belief's weight and the current best."""
+        rows = []
+        mean = event.get("mean", [])
+        for n, name in enumerate(PARAMETERS):
+            weight = (
+                f"w {mean[n]:+.2f}" if n < len(mean) and self.settings.model == "linear" else ""
+            )
+            ideal = event.get("ideal_point", {}).get(name)
+            best = event["best"][name]
+            text = f"best {best:.2f} {UNITS[name]}"
+            if ideal is not None:
+                text += f", ideal {ideal:.2f}"
+            rows.append((name, f"{weight}  {text}".strip()))
+        rows.append(("answers", str(event.get("answers", 0))))
+        return rows

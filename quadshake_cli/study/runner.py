@@ -1,0 +1,454 @@
+"""The session runner: the three phases on any `Robot`, with records that survive anything.
+
+Start and resume are the same loop: the events say what has happened; the runner does what has not.
+Every random choice comes from a Generator seeded by (subject seed, purpose, trial), so a resumed
+session makes the same choices the uninterrupted one would have made.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from quadshake_cli import __version__
+from quadshake_cli.hal.robot import GraspTimeout, Robot
+from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.study.candidates import make_candidates, validation_alternatives
+from quadshake_cli.study.errors import InterruptedSession
+from quadshake_cli.study.learner import StudyLearner
+from quadshake_cli.study.protocol import Protocol as StudyProtocol
+from quadshake_cli.study.protocol import protocol_from_mapping
+from quadshake_cli.study.records import SessionRecords
+from quadshake_cli.study.responders import COMMAND_KEYS, PAIR_KEYS, RATING_KEYS, Question, Responder
+from quadshake_cli.study.session import (
+    OPTIMIZED_ID,
+    Session,
+    Trial,
+    training_id,
+    validation_id,
+)
+
+# Purposes mixed into the seed of every Generator (never reuse one for two jobs).
+SEED_CANDIDATES, SEED_ORDER, SEED_VALIDATION = 1, 2, 3
+
+
+def now() -> str:
+    return _dt.datetime.now(_dt.UTC).isoformat(timespec="milliseconds")
+
+
+@dataclass
+class Status:
+    """What the operator's screen shows; the runner updates it and calls the view."""
+
+    subject: str
+    records: str
+    pilot: bool
+    backend: str
+    phase: str = "preparing"
+    trial: str = ""
+    index: int = 0
+    total: int = 0
+    slot: str = ""
+    handshake: str = ""
+    robot_state: str = ""
+    belief: list[tuple[str, str]] = field(default_factory=list)
+    last_answer: str = ""
+    keys: str = ""
+    message: str = ""
+
+
+class SessionView(Protocol):
+    def update(self, status: Status) -> None: ...
+
+
+class NullView:
+    def update(self, status: Status) -> None:
+        pass
+
+
+RobotFactory = Callable[[], Robot]
+
+
+class SessionRunner:
+    """Runs (or continues) one subject's session.
+
+    records: the subject's folder; protocol: used for a new session (a resumed one uses its snapshot);
+    make_robot: builds the backend's Robot; responder: who answers; view: the screen.
+    """
+
+    def __init__(
+        self,
+        records: SessionRecords,
+        make_robot: RobotFactory,
+        responder: Responder,
+        view: SessionView | None = None,
+    ) -> None:
+        self.records = records
+        self.make_robot = make_robot
+        self.responder = responder
+        self.view = view or NullView()
+        self.session: Session | None = None
+        self.protocol: StudyProtocol | None = None
+        self.learner: StudyLearner | None = None
+        self.status: Status | None = None
+
+    # --- creating and loading ---------------------------------------------------------------
+    def start(
+        self,
+        protocol: StudyProtocol,
+        seed: int,
+        backend: str,
+        metadata: dict[str, Any],
+        simulated: bool,
+    ) -> None:
+        """Create the subject's records (refusing an existing subject) and record the start."""
+        self.records.create()
+        rng = np.random.default_rng([seed, SEED_CANDIDATES])
+        candidates = make_candidates(protocol, rng)
+        self.records.append(
+            {
+                "type": "started",
+                "t": now(),
+                "subject": self.records.subject,
+                "seed": seed,
+                "backend": backend,
+                "pilot": bool(self.responder.pilot or simulated),
+                "simulated": simulated,
+                "responder": type(self.responder).__name__,
+                "tool_version": __version__,
+                "metadata": metadata,
+                "protocol_sha256": protocol.sha256,
+                "protocol": protocol.mapping,
+                "candidates": [c.as_dict() for c in candidates],
+            }
+        )
+        self._load()
+
+    def resume(self, backend: str) -> None:
+        """Continue a session from its events; its protocol is the snapshot taken at the start."""
+        self.records.require()
+        self._load()
+        assert self.session is not None
+        if self.session.status == "complete":
+            from quadshake_cli.study.errors import StudyError
+
+            raise StudyError(
+                f"subject {self.records.subject} is already complete; nothing to resume"
+            )
+        self.records.append({"type": "resumed", "t": now(), "backend": backend})
+        self._load()
+
+    def _load(self) -> None:
+        self.session = Session.from_events(self.records.events())
+        started = self.session.started
+        self.protocol = protocol_from_mapping(
+            started["protocol"],
+            source=f"{self.records.path}/session.yaml (protocol snapshot)",
+            sha256=started["protocol_sha256"],
+        )
+        self.learner = StudyLearner(
+            self.protocol.learner_settings(),
+            self.protocol.ranges,
+            self.session.candidates,
+            self.session.seed,
+        )
+        self.status = Status(
+            subject=self.session.subject,
+            records=str(self.records.path),
+            pilot=bool(started["pilot"]),
+            backend=started["backend"],
+        )
+        self.records.write_summary(self.session.summary())
+
+    def _event(self, event: dict[str, Any]) -> None:
+        self.records.append({**event, "t": now()})
+        self.session = Session.from_events(self.records.events())
+        self.records.write_summary(self.session.summary())
+
+    def _show(self, **changes: Any) -> None:
+        assert self.status is not None
+        for key, value in changes.items():
+            setattr(self.status, key, value)
+        self.view.update(self.status)
+
+    # --- the run ----------------------------------------------------------------------------
+    def run(self) -> Session:
+        """All three phases; on q / Ctrl-C / a robot fault the robot is made safe and the session
+        is saved as interrupted (InterruptedSession or the fault is raised)."""
+        assert self.session is not None
+        robot = self.make_robot()
+        try:
+            with robot:
+                self._show(phase="preparing", robot_state="stand → sit → paw", message="")
+                robot.prepare()
+                self._training(robot)
+                self._optimized(robot)
+                self._validation(robot)
+                robot.relax()
+        except InterruptedSession:
+            self._interrupted(robot, "operator stop")
+            raise
+        except KeyboardInterrupt:
+            self._interrupted(robot, "Ctrl-C")
+            raise InterruptedSession(
+                f"interrupted (Ctrl-C); records saved in {self.records.path}; "
+                f"continue with `quadshake session resume --subject {self.records.subject}`"
+            ) from None
+        except BaseException as exc:
+            self._interrupted(robot, f"{type(exc).__name__}: {exc}")
+            raise
+        self._event({"type": "completed"})
+        self._show(phase="complete", robot_state="relaxed", message="session complete")
+        return self.session
+
+    def _interrupted(self, robot: Robot, reason: str) -> None:
+        try:
+            robot.stop()
+        finally:
+            self._event({"type": "interrupted", "reason": reason})
+            self._show(robot_state="damped", message=f"interrupted: {reason}")
+
+    # --- phase 1 ----------------------------------------------------------------------------
+    def _training(self, robot: Robot) -> None:
+        assert self.protocol is not None and self.learner is not None
+        total = self.protocol.training_pairs
+        n = 1
+        self._show_belief()
+        while n <= total:
+            trial_id = training_id(n)
+            trial = self.session.trials.get(trial_id) or self._plan_training(n)
+            if trial.answer is not None:
+                n += 1
+                continue
+            self._show(phase="training", trial=trial_id, index=n, total=total)
+            answer = self._ask_pair(robot, trial, can_undo=n > 1)
+            if answer == "undo":
+                previous = training_id(n - 1)
+                self._event({"type": "undone", "trial": previous})
+                self._after_training_answer()
+                self._show(last_answer=f"{previous}: undone, asking again")
+                n -= 1
+                continue
+            self._event({"type": "answered", "trial": trial_id, "answer": answer})
+            self._after_training_answer()
+            self._show(last_answer=f"{trial_id}: {answer}")
+            n += 1
+
+    def _plan_training(self, n: int) -> Trial:
+        assert self.learner is not None and self.protocol is not None
+        asked = {frozenset(t.plan["candidates"]) for t in self.session.phase_trials("training")}
+        belief = self.learner.belief(self._training_answers())
+        i, j = self.learner.next_pair(belief, asked, n)
+        if (
+            self.protocol.counterbalance
+            and np.random.default_rng([self.session.seed, SEED_ORDER, n]).random() < 0.5
+        ):
+            i, j = j, i
+        cands = self.session.candidates
+        self._event(
+            {
+                "type": "planned",
+                "trial": training_id(n),
+                "phase": "training",
+                "candidates": [int(i), int(j)],
+                "handshakes": {"A": cands[i].as_dict(), "B": cands[j].as_dict()},
+            }
+        )
+        return self.session.trials[training_id(n)]
+
+    def _training_answers(self) -> list[tuple[Handshake, Handshake, str]]:
+        return [
+            (t.handshakes["A"], t.handshakes["B"], t.answer)
+            for t in self.session.answered("training")
+        ]
+
+    def _after_training_answer(self) -> None:
+        assert self.learner is not None
+        answers = self._training_answers()
+        belief = self.learner.belief(answers)
+        self._event({"type": "belief", "answers": len(answers), **self.learner.summary(belief)})
+        self._show_belief()
+
+    def _show_belief(self) -> None:
+        assert self.learner is not None
+        if self.session.beliefs:
+            rows = self.learner.display(self.session.beliefs[-1])
+        else:
+            rows = [("belief", "prior (no answers yet)")]
+        self._show(belief=rows)
+
+    # --- phase 2 ----------------------------------------------------------------------------
+    def _optimized(self, robot: Robot) -> None:
+        assert self.learner is not None
+        trial = self.session.trials.get(OPTIMIZED_ID)
+        if trial is None:
+            belief = self.learner.belief(self._training_answers())
+            optimum, details = self.learner.optimum(belief)
+            self._event({"type": "optimum", "handshake": optimum.as_dict(), **details})
+            self._event(
+                {
+                    "type": "planned",
+                    "trial": OPTIMIZED_ID,
+                    "phase": "optimized",
+                    "handshakes": {"O": optimum.as_dict()},
+                }
+            )
+            trial = self.session.trials[OPTIMIZED_ID]
+        if trial.answer is not None:
+            return
+        self._show(phase="optimized", trial=OPTIMIZED_ID, index=1, total=1)
+        while True:
+            self._perform_missing(robot, trial)
+            key = self._ask(Question("rating", trial.id, "optimized", trial.handshakes))
+            if key in RATING_KEYS:
+                rating = RATING_KEYS[key]
+                self._event({"type": "answered", "trial": trial.id, "answer": rating})
+                self._show(last_answer=f"optimized: {rating}")
+                return
+            if key == "r":
+                self._replay(robot, trial)
+            elif key == "u":
+                self._show(
+                    message="nothing to undo here: the rating is the first answer of phase 2"
+                )
+
+    # --- phase 3 ----------------------------------------------------------------------------
+    def _validation(self, robot: Robot) -> None:
+        assert self.protocol is not None
+        if not self.session.phase_trials("validation") and self.protocol.validation_pairs:
+            self._plan_validation()
+        trials = self.session.phase_trials("validation")
+        n = 0
+        while n < len(trials):
+            trial = self.session.trials[trials[n].id]
+            if trial.answer is not None:
+                n += 1
+                continue
+            self._show(phase="validation", trial=trial.id, index=n + 1, total=len(trials))
+            answer = self._ask_pair(robot, trial, can_undo=n > 0)
+            if answer == "undo":
+                previous = trials[n - 1].id
+                self._event({"type": "undone", "trial": previous})
+                self._show(last_answer=f"{previous}: undone, asking again")
+                n -= 1
+                continue
+            self._event({"type": "answered", "trial": trial.id, "answer": answer})
+            won = answer == trial.plan["optimized_slot"]
+            self._show(last_answer=f"{trial.id}: {answer} ({'optimized' if won else 'perturbed'})")
+            n += 1
+
+    def _plan_validation(self) -> None:
+        assert self.protocol is not None
+        optimum = self.session.trials[OPTIMIZED_ID].handshakes["O"]
+        rng = np.random.default_rng([self.session.seed, SEED_VALIDATION])
+        alternatives = validation_alternatives(optimum, self.protocol)
+        order = rng.permutation(len(alternatives))[: self.protocol.validation_pairs]
+        for n, index in enumerate(order, 1):
+            alt = alternatives[int(index)]
+            first = bool(rng.random() < 0.5)
+            slots = (
+                {"A": optimum, "B": alt.handshake} if first else {"A": alt.handshake, "B": optimum}
+            )
+            self._event(
+                {
+                    "type": "planned",
+                    "trial": validation_id(n),
+                    "phase": "validation",
+                    "optimized_slot": "A" if first else "B",
+                    "alternative": alt.as_dict(),
+                    "handshakes": {s: h.as_dict() for s, h in slots.items()},
+                }
+            )
+
+    # --- asking and performing --------------------------------------------------------------
+    def _ask_pair(self, robot: Robot, trial: Trial, can_undo: bool) -> str:
+        """Perform what is missing, then ask until a/b/= or undo; handles r, p, q."""
+        while True:
+            self._perform_missing(robot, trial)
+            key = self._ask(Question("pair", trial.id, trial.phase, trial.handshakes))
+            if key in PAIR_KEYS:
+                return PAIR_KEYS[key]
+            if key == "r":
+                self._replay(robot, trial)
+            elif key == "u":
+                if can_undo:
+                    return "undo"
+                self._show(message="nothing to undo: this is the first question of the phase")
+
+    def _ask(self, question: Question) -> str:
+        keys = "  ".join(f"[{k}] {v}" for k, v in question.keys.items())
+        self._show(keys=keys, robot_state="waiting for the answer", slot="")
+        while True:
+            key = self.responder.respond(question)
+            if key == "p":
+                self._show(
+                    robot_state="paused at the waiting pose",
+                    message="paused: any key resumes, q stops",
+                )
+                key = self.responder.respond(Question("pause", question.trial, question.phase, {}))
+                self._show(message="")
+                if key != "q":
+                    continue
+            if key == "q":
+                raise InterruptedSession(
+                    f"stopped by the operator; records saved in {self.records.path}; continue with "
+                    f"`quadshake session resume --subject {self.records.subject}`"
+                )
+            if key in question.keys:
+                return key
+
+    def _perform_missing(self, robot: Robot, trial: Trial) -> None:
+        done = trial.performed_slots()
+        for slot in trial.handshakes:
+            if slot not in done:
+                self._perform(robot, trial, slot, replay=0)
+
+    def _replay(self, robot: Robot, trial: Trial) -> None:
+        replays = max((p.get("replay", 0) for p in trial.performances), default=0) + 1
+        for slot in trial.handshakes:
+            self._perform(robot, trial, slot, replay=replays)
+
+    def _perform(self, robot: Robot, trial: Trial, slot: str, replay: int) -> None:
+        handshake = trial.handshakes[slot]
+        name = trial.id if slot == "O" else f"{trial.id}{slot}"
+        self._show(slot=slot, handshake=handshake.label(), robot_state="waiting for a grasp")
+
+        def on_state(state: str) -> None:
+            labels = {
+                "waiting": "waiting for a grasp",
+                "shaking": "shaking",
+                "returning": "returning",
+            }
+            self._show(robot_state=labels.get(state, state))
+
+        while True:
+            try:
+                recording = robot.perform(handshake, on_state=on_state)
+                break
+            except GraspTimeout as exc:
+                self._show(message=f"{exc} — [any key] try again, [q] stop")
+                key = self.responder.respond(Question("pause", trial.id, trial.phase, {}))
+                if key == "q":
+                    raise InterruptedSession(
+                        f"stopped after a grasp timeout; records saved in {self.records.path}"
+                    ) from None
+        path = self.records.save_recording(name, recording)
+        self._event(
+            {
+                "type": "performed",
+                "trial": trial.id,
+                "slot": slot,
+                "replay": replay,
+                "csv": self.records.relative(path),
+                "grasp_s": recording.grasp_s,
+                "handshake": handshake.as_dict(),
+            }
+        )
+        self._show(robot_state="back at the waiting pose", message="")
+
+
+__all__ = ["COMMAND_KEYS", "NullView", "SessionRunner", "SessionView", "Status"]

@@ -1,0 +1,169 @@
+"""`Session`: one subject's run, rebuilt from its events (the append-only source of truth)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from quadshake_cli.handshake.params import Handshake
+
+PHASES = ("training", "optimized", "validation")
+STATUSES = ("running", "interrupted", "complete")
+
+
+def training_id(n: int) -> str:
+    return f"T{n:02d}"
+
+
+def validation_id(n: int) -> str:
+    return f"V{n:02d}"
+
+
+OPTIMIZED_ID = "OPT"
+
+
+def handshake_from(values: dict[str, float]) -> Handshake:
+    return Handshake(
+        float(values["amplitude_cm"]),
+        float(values["frequency_hz"]),
+        float(values["stiffness"]),
+        float(values.get("duration_s", 3.0)),
+    )
+
+
+@dataclass
+class Trial:
+    """One question to the subject: a pair (training, validation) or the optimized handshake."""
+
+    id: str
+    phase: str
+    handshakes: dict[str, Handshake]  # slot ("A", "B" or "O") → handshake
+    plan: dict[str, Any]
+    performances: list[dict[str, Any]] = field(default_factory=list)
+    answer: str | None = None  # "A", "B", "equal", or a rating label
+
+    def performed_slots(self) -> set[str]:
+        return {p["slot"] for p in self.performances}
+
+
+@dataclass
+class Session:
+    """What the events say: metadata, candidates, trials in order, beliefs, optimum, status."""
+
+    started: dict[str, Any]
+    trials: dict[str, Trial] = field(default_factory=dict)
+    beliefs: list[dict[str, Any]] = field(default_factory=list)
+    optimum: dict[str, Any] | None = None
+    status: str = "running"
+    interruptions: list[dict[str, Any]] = field(default_factory=list)
+    resumes: list[dict[str, Any]] = field(default_factory=list)
+
+    @property
+    def subject(self) -> str:
+        return self.started["subject"]
+
+    @property
+    def seed(self) -> int:
+        return int(self.started["seed"])
+
+    @property
+    def candidates(self) -> list[Handshake]:
+        return [handshake_from(c) for c in self.started["candidates"]]
+
+    def phase_trials(self, phase: str) -> list[Trial]:
+        return [t for t in self.trials.values() if t.phase == phase]
+
+    def answered(self, phase: str) -> list[Trial]:
+        return [t for t in self.phase_trials(phase) if t.answer is not None]
+
+    @classmethod
+    def from_events(cls, events: list[dict[str, Any]]) -> Session:
+        if not events or events[0].get("type") != "started":
+            raise ValueError("the first event is not 'started'")
+        session = cls(started=events[0])
+        for event in events[1:]:
+            kind = event["type"]
+            if kind == "planned":
+                session.trials[event["trial"]] = Trial(
+                    id=event["trial"],
+                    phase=event["phase"],
+                    handshakes={s: handshake_from(v) for s, v in event["handshakes"].items()},
+                    plan=event,
+                )
+            elif kind == "performed":
+                session.trials[event["trial"]].performances.append(event)
+            elif kind == "answered":
+                session.trials[event["trial"]].answer = event["answer"]
+            elif kind == "undone":
+                session.trials[event["trial"]].answer = None
+            elif kind == "belief":
+                session.beliefs.append(event)
+            elif kind == "optimum":
+                session.optimum = event
+            elif kind == "interrupted":
+                session.status = "interrupted"
+                session.interruptions.append(event)
+            elif kind == "resumed":
+                session.status = "running"
+                session.resumes.append(event)
+            elif kind == "completed":
+                session.status = "complete"
+        return session
+
+    def summary(self) -> dict[str, Any]:
+        """The session.yaml content: everything the analysis needs, in reading order."""
+        s = self.started
+        trials = []
+        for t in self.trials.values():
+            trials.append(
+                {
+                    "trial": t.id,
+                    "phase": t.phase,
+                    "answer": t.answer,
+                    "handshakes": {slot: h.as_dict() for slot, h in t.handshakes.items()},
+                    **{
+                        k: t.plan[k]
+                        for k in ("candidates", "alternative", "optimized_slot")
+                        if k in t.plan
+                    },
+                    "recordings": [
+                        {
+                            "slot": p["slot"],
+                            "csv": p["csv"],
+                            "grasp_s": p.get("grasp_s"),
+                            "replay": p.get("replay", 0),
+                        }
+                        for p in t.performances
+                    ],
+                }
+            )
+        validation = [t for t in self.phase_trials("validation") if t.answer is not None]
+        wins = sum(1 for t in validation if t.answer == t.plan.get("optimized_slot"))
+        opt = self.phase_trials("optimized")
+        return {
+            "subject": self.subject,
+            "status": self.status,
+            "pilot": s["pilot"],
+            "simulated": s["simulated"],
+            "responder": s["responder"],
+            "backend": s["backend"],
+            "seed": self.seed,
+            "tool_version": s["tool_version"],
+            "started_at": s["t"],
+            "metadata": s["metadata"],
+            "protocol_sha256": s["protocol_sha256"],
+            "protocol": s["protocol"],
+            "candidates": s["candidates"],
+            "answers": {phase: len(self.answered(phase)) for phase in PHASES},
+            "trials": trials,
+            "beliefs": [{k: v for k, v in b.items() if k not in ("type",)} for b in self.beliefs],
+            "optimum": None
+            if self.optimum is None
+            else {k: v for k, v in self.optimum.items() if k != "type"},
+            "rating": opt[0].answer if opt else None,
+            "validation": {"pairs": len(validation), "optimized_wins": wins},
+            "interruptions": [
+                {k: v for k, v in e.items() if k != "type"} for e in self.interruptions
+            ],
+            "resumes": [{k: v for k, v in e.items() if k != "type"} for e in self.resumes],
+        }
