@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from quadshake_cli.hal.recording import STATES, Recording, RecordingBuffer
+from quadshake_cli.hal.recording import STATES, Recording
 from quadshake_cli.hal.robot import GraspTimeout, RobotFault, StateListener
-from quadshake_cli.hal.sim.hand import HandParams, VirtualHand
+from quadshake_cli.hal.sim.hand import GONE, HOLDING, IDLE, REACHING, HandParams, VirtualHand
 from quadshake_cli.hal.sim.posture import (
     GO1_TORQUE_LIMITS_12,
     PoseSettings,
@@ -35,6 +35,7 @@ from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
 from quadshake_cli.handshake.state_machine import (
     DONE,
     RETURNING,
+    SHAKING,
     WAITING,
     HandshakeStateMachine,
 )
@@ -213,9 +214,13 @@ class SimRobot:
         ctrl = self.controller
         dt = ctrl.dt_s
         p_nom = self.poses.p_nom
+        pnx, pnz = p_nom[0], p_nom[2]
         sm = HandshakeStateMachine(handshake, p_nom, ctrl, self.grasp, self.return_s)
-        hx, hy, hz = HIP_ORIGIN_M["FR"]
+        detector = sm.detector
+        hip = HIP_ORIGIN_M["FR"]
         com = w.com_offset
+        # foot = trunk COM + R (hip + p − com)
+        hcx, hcy, hcz = hip[0] - com[0], hip[1] - com[1], hip[2] - com[2]
         joints = w.joints
         calf = w.calf_link["FR"]
         torque_mode, world_frame = pb.TORQUE_CONTROL, pb.WORLD_FRAME
@@ -224,42 +229,46 @@ class SimRobot:
         apply_force, step_sim = pb.applyExternalForce, pb.stepSimulation
         roll0, pitch0 = self.sit_attitude or (0.0, 0.0)
         tilt_limit = self.tilt_limit_rad
+        stop = self._stop
+        sin, cos, atan2, asin = math.sin, math.cos, math.atan2, math.asin
 
         hand = None
         if self.hand is not None:
             origin, quat = w.trunk_pose()
-            foot = self._foot_world(origin, quat, p_nom)
-            rest = tuple(foot[i] + HAND_REST_OFFSET_M[i] for i in range(3))
+            foot0 = self._foot_world(origin, quat, p_nom)
+            rest = tuple(foot0[i] + HAND_REST_OFFSET_M[i] for i in range(3))
             hand = VirtualHand(self.hand, rest, dt, self.rng)
         self.last_hand = hand
 
         timeout_steps = round(self.grasp_timeout_s / dt)
-        est = round((self.grasp.settle_s + self.grasp.nominal_window_s + 2.0) / dt)
-        buf = RecordingBuffer(
-            est + round((handshake.duration_s + self.return_s) / dt) + 10, ctrl.rate_hz
-        )
-        append = buf.append
+        rows: list[tuple] = []
+        add_row = rows.append
         state = WAITING
+        state_i = _STATE_INDEX[WAITING]
         if on_state is not None:
             on_state(state)
         cued = False
         hand_z0: float | None = None
         step_i = 0
-        nan3 = (math.nan, math.nan, math.nan)
+        nan = math.nan
         t_wall0 = time.perf_counter()
         sim0 = self.sim_time_s
         kp_s, kd_s = self.pose_settings.kp_nm_per_rad, self.pose_settings.kd_nms_per_rad
         q_sit, lim = self.poses.paw, GO1_TORQUE_LIMITS_12
+        support = range(3, 12)
+        axis_fixed: tuple[float, float] | None = None
         while True:
-            if self._stop.is_set():
+            if stop.is_set():
                 self._damp()
                 raise RobotFault("stopped: the legs are damped")
             states = get_states(body, joints, physicsClientId=cid)
             q = [s[0] for s in states]
             dq = [s[1] for s in states]
             pos, quat = get_pose(body, physicsClientId=cid)
-            rot = quat_to_matrix(quat)
-            roll, pitch = roll_pitch(quat)
+            qx, qy, qz, qw = quat
+            roll = atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
+            sp = 2.0 * (qw * qy - qz * qx)
+            pitch = asin(-1.0 if sp < -1.0 else (1.0 if sp > 1.0 else sp))
             if abs(roll - roll0) > tilt_limit or abs(pitch - pitch0) > tilt_limit:
                 self._damp()
                 raise RobotFault(
@@ -270,91 +279,76 @@ class SimRobot:
             q_fr, dq_fr = (q[0], q[1], q[2]), (dq[0], dq[1], dq[2])
             out = cartesian_pd(q_fr, dq_fr, target.p_d, target.stiffness, ctrl)
             tau = list(out.tau)
-            for i in range(3, 12):
+            for i in support:
                 t = kp_s * (q_sit[i] - q[i]) - kd_s * dq[i]
                 tau.append(-lim[i] if t < -lim[i] else (lim[i] if t > lim[i] else t))
 
             t_s = step_i * dt
-            hand_leg = nan3
-            hand_z = math.nan
-            axis_pitch = sm.pitch_rad if state != WAITING else pitch
-            ax, az = -math.sin(axis_pitch), math.cos(axis_pitch)
+            if axis_fixed is None:
+                ax, az = -sin(pitch), cos(pitch)
+            else:
+                ax, az = axis_fixed
             p_d, p = target.p_d, out.p
-            z_d = ax * (p_d[0] - p_nom[0]) + az * (p_d[2] - p_nom[2])
-            z = ax * (p[0] - p_nom[0]) + az * (p[2] - p_nom[2])
+            z_d = ax * (p_d[0] - pnx) + az * (p_d[2] - pnz)
+            z = ax * (p[0] - pnx) + az * (p[2] - pnz)
+            hlx = hly = hlz = hand_z = nan
             if hand is not None:
-                # foot in the world: trunk origin + R (hip + p); velocity: base + ω × r + R v
-                px, py, pz = out.p
-                bx, by, bz = hx + px, hy + py, hz + pz
-                rx, ry, rz = bx - com[0], by - com[1], bz - com[2]  # from the trunk COM
-                wr = [rot[i][0] * rx + rot[i][1] * ry + rot[i][2] * rz for i in range(3)]
-                foot = (pos[0] + wr[0], pos[1] + wr[1], pos[2] + wr[2])
-                lin, ang = get_vel(body, physicsClientId=cid)
-                vx, vy, vz = out.v
-                foot_v = (
-                    lin[0]
-                    + ang[1] * wr[2]
-                    - ang[2] * wr[1]
-                    + rot[0][0] * vx
-                    + rot[0][1] * vy
-                    + rot[0][2] * vz,
-                    lin[1]
-                    + ang[2] * wr[0]
-                    - ang[0] * wr[2]
-                    + rot[1][0] * vx
-                    + rot[1][1] * vy
-                    + rot[1][2] * vz,
-                    lin[2]
-                    + ang[0] * wr[1]
-                    - ang[1] * wr[0]
-                    + rot[2][0] * vx
-                    + rot[2][1] * vy
-                    + rot[2][2] * vz,
-                )
-                force = hand.step(t_s, foot, foot_v)
-                if force is not None:
-                    apply_force(body, calf, force, foot, world_frame, physicsClientId=cid)
-                if hand.state != "idle":
-                    # hand in the leg frame: R^T (x − foot) + p
-                    d = (hand.x[0] - foot[0], hand.x[1] - foot[1], hand.x[2] - foot[2])
-                    hand_leg = (
-                        px + rot[0][0] * d[0] + rot[1][0] * d[1] + rot[2][0] * d[2],
-                        py + rot[0][1] * d[0] + rot[1][1] * d[1] + rot[2][1] * d[2],
-                        pz + rot[0][2] * d[0] + rot[1][2] * d[1] + rot[2][2] * d[2],
-                    )
-                    if hand.attached:
+                hstate = hand.state
+                if hstate != GONE and (hstate != IDLE or t_s >= hand.reach_start_s):
+                    px, py, pz = p
+                    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _matrix(qx, qy, qz, qw)
+                    bx, by, bz = hcx + px, hcy + py, hcz + pz
+                    wr0 = r00 * bx + r01 * by + r02 * bz
+                    wr1 = r10 * bx + r11 * by + r12 * bz
+                    wr2 = r20 * bx + r21 * by + r22 * bz
+                    foot = (pos[0] + wr0, pos[1] + wr1, pos[2] + wr2)
+                    if hstate in (HOLDING, REACHING):
+                        lin, ang = get_vel(body, physicsClientId=cid)
+                        vx, vy, vz = out.v
+                        foot_v = (
+                            lin[0] + ang[1] * wr2 - ang[2] * wr1 + r00 * vx + r01 * vy + r02 * vz,
+                            lin[1] + ang[2] * wr0 - ang[0] * wr2 + r10 * vx + r11 * vy + r12 * vz,
+                            lin[2] + ang[0] * wr1 - ang[1] * wr0 + r20 * vx + r21 * vy + r22 * vz,
+                        )
+                    else:
+                        foot_v = (0.0, 0.0, 0.0)
+                    force = hand.step(t_s, foot, foot_v)
+                    if force is not None:
+                        apply_force(body, calf, force, foot, world_frame, physicsClientId=cid)
+                    # hand in the leg frame: p + Rᵀ (x − foot)
+                    hxw = hand.x
+                    d0, d1, d2 = hxw[0] - foot[0], hxw[1] - foot[1], hxw[2] - foot[2]
+                    hlx = px + r00 * d0 + r10 * d1 + r20 * d2
+                    hly = py + r01 * d0 + r11 * d1 + r21 * d2
+                    hlz = pz + r02 * d0 + r12 * d1 + r22 * d2
+                    if hand.state == HOLDING:
                         # the person's own (intended) vertical motion, from where the paw was grasped
                         if hand_z0 is None:
                             hand_z0 = z
                         hand_z = hand_z0 + hand.ref[2] - hand.anchor[2]
             set_motors(body, joints, torque_mode, forces=tau, physicsClientId=cid)
             step_sim(physicsClientId=cid)
-
-            append(
-                t_s,
-                _STATE_INDEX.get(state, 2),
-                p_d,
-                p,
-                out.v,
-                q_fr,
-                dq_fr,
-                out.tau,
-                z_d,
-                z,
-                pitch,
-                hand_leg,
-                hand_z,
-            )
+            v, tq = out.v, out.tau
+            add_row(
+                (
+                    t_s, state_i, p_d[0], p_d[1], p_d[2], p[0], p[1], p[2], v[0], v[1], v[2],
+                    q[0], q[1], q[2], dq[0], dq[1], dq[2], tq[0], tq[1], tq[2],
+                    hlx, hly, hlz, z_d, z, hand_z, pitch,
+                )
+            )  # fmt: skip
             step_i += 1
 
-            new = sm.advance(out.tau, pitch)
-            if not cued and sm.detector.ready and hand is not None:
+            new = sm.advance(tq, pitch)
+            if not cued and hand is not None and detector.ready:
                 hand.cue(step_i * dt)
                 cued = True
             if new != state:
-                if new == RETURNING and hand is not None:
+                if new == SHAKING:
+                    axis_fixed = (-sin(sm.pitch_rad), cos(sm.pitch_rad))
+                elif new == RETURNING and hand is not None:
                     hand.robot_stopped(step_i * dt)
                 state = new
+                state_i = _STATE_INDEX.get(state, state_i)
                 if on_state is not None:
                     on_state(state)
                 if state == DONE:
@@ -375,10 +369,42 @@ class SimRobot:
             meta["hand"] = hand.params.as_dict()
             meta["hand_grasp_s"] = hand.grasp_s
             meta["hand_release_s"] = hand.release_s
-        return buf.recording(sm.grasp_s, meta)
+        return _recording(rows, sm.grasp_s, ctrl.rate_hz, meta)
 
     def _foot_world(self, origin, quat, p_leg) -> tuple[float, float, float]:
         rot = quat_to_matrix(quat)
         hx, hy, hz = HIP_ORIGIN_M["FR"]
         b = (hx + p_leg[0], hy + p_leg[1], hz + p_leg[2])
         return tuple(origin[i] + sum(rot[i][j] * b[j] for j in range(3)) for i in range(3))  # type: ignore[return-value]
+
+
+def _matrix(x: float, y: float, z: float, w: float) -> tuple[float, ...]:
+    """Row-major rotation matrix entries of the unit quaternion (x, y, z, w)."""
+    return (
+        1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+        2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+        2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y),
+    )  # fmt: skip
+
+
+def _recording(rows: list[tuple], grasp_s: float | None, rate_hz: float, meta: dict) -> Recording:
+    """Columns of the per-step rows (layout of SimRobot._run) as a Recording."""
+    a = np.array(rows, dtype=float).reshape(-1, 27)
+    return Recording(
+        t=a[:, 0].copy(),
+        state=a[:, 1].astype(np.int8),
+        p_d=a[:, 2:5].copy(),
+        p=a[:, 5:8].copy(),
+        v=a[:, 8:11].copy(),
+        q=a[:, 11:14].copy(),
+        dq=a[:, 14:17].copy(),
+        tau=a[:, 17:20].copy(),
+        hand=a[:, 20:23].copy(),
+        z_d=a[:, 23].copy(),
+        z=a[:, 24].copy(),
+        hand_z=a[:, 25].copy(),
+        pitch=a[:, 26].copy(),
+        grasp_s=grasp_s,
+        rate_hz=rate_hz,
+        meta=meta,
+    )
