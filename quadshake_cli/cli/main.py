@@ -21,6 +21,10 @@ def classify(exc: BaseException) -> tuple[ExitCode, str]:
     )
     from quadshake_cli.study.protocol import ProtocolError
 
+    from quadshake_cli.handshake.params import ParameterError
+
+    if isinstance(exc, ParameterError):
+        return ExitCode.USAGE, f"refused: {exc}"
     if isinstance(exc, ProtocolError):
         return ExitCode.INVALID_CONFIG, str(exc)
     if isinstance(exc, SessionExists):
