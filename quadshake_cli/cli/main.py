@@ -14,14 +14,13 @@ from quadshake_cli.cli.exit_codes import ExitCode
 
 def classify(exc: BaseException) -> tuple[ExitCode, str]:
     """The exit status and the one-line message for an exception raised by a command."""
+    from quadshake_cli.handshake.params import ParameterError
     from quadshake_cli.study.errors import (
         InterruptedSession,
         SessionExists,
         StudyError,
     )
     from quadshake_cli.study.protocol import ProtocolError
-
-    from quadshake_cli.handshake.params import ParameterError
 
     if isinstance(exc, ParameterError):
         return ExitCode.USAGE, f"refused: {exc}"

@@ -19,7 +19,9 @@ def try_cmd(
     amplitude: float = typer.Option(3.5, "--amplitude", help="Amplitude a, cm."),
     frequency: float = typer.Option(1.53, "--frequency", help="Frequency f, Hz."),
     stiffness: float = typer.Option(115.0, "--stiffness", help="Cartesian stiffness k, N/m."),
-    subject_seed: int = typer.Option(0, "--subject-seed", help="Seed of the virtual person's hand."),
+    subject_seed: int = typer.Option(
+        0, "--subject-seed", help="Seed of the virtual person's hand."
+    ),
     protocol: str = typer.Option("chappuis2024", "--protocol", help="Protocol name or YAML file."),
     gui: bool = typer.Option(False, "--gui", help="Open the PyBullet viewer."),
     as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object."),
@@ -75,10 +77,17 @@ def try_cmd(
     if touched is not None and recording.grasp_s is not None:
         latency_ms = 1000 * (recording.grasp_s - touched)
         table.add_row("detection latency", f"{latency_ms:.0f} ms after the hand closed")
-    table.add_row("achieved amplitude", f"{result['amplitude_cm']:.2f} cm (commanded {amplitude:g})")
-    table.add_row("achieved frequency", f"{result['frequency_hz']:.2f} Hz (commanded {frequency:g})")
+    table.add_row(
+        "achieved amplitude", f"{result['amplitude_cm']:.2f} cm (commanded {amplitude:g})"
+    )
+    table.add_row(
+        "achieved frequency", f"{result['frequency_hz']:.2f} Hz (commanded {frequency:g})"
+    )
     table.add_row("mean absolute torque", f"{result['mean_abs_torque_nm']:.2f} N·m")
     table.add_row("robot time / wall time", f"{result['sim_s']:.2f} s / {result['wall_s']:.2f} s")
     if hand is not None:
-        table.add_row("virtual hand", f"prefers {hand.amplitude_cm:.1f} cm at {hand.preferred_frequency_hz:.2f} Hz")
+        table.add_row(
+            "virtual hand",
+            f"prefers {hand.amplitude_cm:.1f} cm at {hand.preferred_frequency_hz:.2f} Hz",
+        )
     env.out().print(table)
