@@ -1,0 +1,252 @@
+"""Go1 safety layer: clamping, the SDK-style guards, tilt, watchdog, and the property that no packet
+leaving the backend carries a torque, gain or angle outside the limits."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from quadshake_cli.hal.go1.safety import (
+    GuardSettings,
+    PowerProtect,
+    Safety,
+    SafetyLimits,
+    TiltGuard,
+    Watchdog,
+    clamp_low_cmd,
+    damping_cmd,
+    measured_power_w,
+    position_protect,
+    violations,
+)
+from quadshake_cli.hal.go1.wire import (
+    POS_STOP_F,
+    VEL_STOP_F,
+    Imu,
+    LowCmd,
+    LowState,
+    MotorCmd,
+    MotorState,
+    decode_low_cmd,
+    encode_low_cmd,
+)
+
+VECTORS = json.loads((Path(__file__).parent / "data" / "go1-lowcmd-vectors.json").read_text())
+LIMITS = SafetyLimits()
+SIT_Q = (-0.123, 0.086, -1.898, -0.510, 1.285, -1.570, 0.017, 1.291, -2.522, -0.017, 1.291, -2.522)
+
+
+class FakeClock:
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    def __call__(self) -> float:
+        return self.t
+
+
+def state_with(
+    q=SIT_Q, dq=(0.0,) * 12, tau=(0.0,) * 12, rpy=(0.0, 0.0, 0.0), temperature=40, mode=0x0A
+) -> LowState:
+    motors = (
+        tuple(MotorState(mode, q[i], dq[i], 0.0, tau[i], temperature) for i in range(12))
+        + (MotorState(),) * 8
+    )
+    return LowState(motors=motors, imu=Imu(rpy=rpy))
+
+
+def test_damping_cmd_is_the_sdk_trip_vector() -> None:
+    packet = encode_low_cmd(damping_cmd())
+    assert packet.hex() == next(
+        v["packet_hex"] for v in VECTORS["lowcmd_vectors"] if v["name"] == "all_damping"
+    )
+    assert all(m.mode == 0 and m.tau == m.kp == m.kd == 0 for m in damping_cmd().motors[:12])
+    assert violations(damping_cmd(), LIMITS) == []
+
+
+def test_clamp_examples() -> None:
+    cmd = LowCmd()
+    cmd.motors[0] = MotorCmd(0x0A, 2.0, 50.0, -100.0, 500.0, -3.0)  # FR hip
+    cmd.motors[2] = MotorCmd(0x0A, -0.5, 1.0, 40.0, 10.0, 1.0)  # FR calf: q above −0.837
+    cmd.motors[4] = MotorCmd(0x07, 1.0, 0.0, 1.0, 5.0, 1.0)  # FL thigh: unknown mode
+    cmd.motors[5] = MotorCmd(0x0A, float("nan"), float("inf"), float("nan"), 20.0, 2.0)
+    cmd.motors[13] = MotorCmd(0x0A, 0.0, 0.0, 5.0, 5.0, 5.0)  # a reserved slot
+    out = clamp_low_cmd(cmd, LIMITS)
+    hip, calf, thigh, calf_fl = out.motors[0], out.motors[2], out.motors[4], out.motors[5]
+    assert hip.q == pytest.approx(1.047, abs=1e-6) and hip.q <= 1.047
+    assert hip.dq == pytest.approx(30.1, abs=1e-5) and hip.dq <= 30.1
+    assert hip.tau == pytest.approx(-23.7, abs=1e-5) and hip.tau >= -23.7
+    assert hip.kp == 200.0 and hip.kd == 0.0
+    assert calf.q == pytest.approx(-0.837, abs=1e-6) and calf.tau == pytest.approx(35.55, abs=1e-5)
+    assert thigh.mode == 0x00  # anything but servo / damping becomes damping
+    # no usable angle: no position term; no usable velocity: damp toward rest; NaN torque → 0
+    assert calf_fl.q == POS_STOP_F and calf_fl.kp == 0.0
+    assert calf_fl.dq == 0.0 and calf_fl.kd == 2.0 and calf_fl.tau == 0.0
+    assert out.motors[13] == MotorCmd()
+    assert violations(cmd, LIMITS) != [] and violations(out, LIMITS) == []
+
+
+def test_torque_mode_keeps_stop_sentinels_only_without_gains() -> None:
+    cmd = LowCmd()
+    cmd.motors[1] = MotorCmd(0x0A, POS_STOP_F, VEL_STOP_F, 3.0, 0.0, 0.0)  # pure torque
+    cmd.motors[2] = MotorCmd(0x0A, POS_STOP_F, VEL_STOP_F, 3.0, 10.0, 1.0)  # sentinel + gains
+    out = clamp_low_cmd(cmd, LIMITS)
+    assert out.motors[1] == MotorCmd(0x0A, POS_STOP_F, VEL_STOP_F, 3.0, 0.0, 0.0)
+    # the SDK's PositionLimit would turn PosStopF into the joint maximum and pull there with Kp
+    assert out.motors[2].q == POS_STOP_F and out.motors[2].kp == 0.0
+    assert out.motors[2].dq == 0.0 and out.motors[2].kd == 1.0
+
+
+def test_right_leg_hip_interval_is_mirrored() -> None:
+    limits = SafetyLimits(joint_min_rad=(-0.5, -0.663, -2.721), joint_max_rad=(1.0, 2.966, -0.837))
+    cmd = LowCmd()
+    for i in (0, 3, 6, 9):
+        cmd.motors[i] = MotorCmd(0x0A, 0.9, 0.0, 0.0, 10.0, 1.0)
+    out = clamp_low_cmd(cmd, limits)
+    assert [round(out.motors[i].q, 5) for i in (0, 3, 6, 9)] == [0.5, 0.9, 0.5, 0.9]
+
+
+def test_limits_from_robot_settings() -> None:
+    limits = SafetyLimits.from_mapping({"kp_max": 80, "torque_nm": [10, 10, 15]})
+    assert limits.kp_max == 80.0 and limits.torque_nm == (10.0, 10.0, 15.0)
+    assert limits.joint_max_rad == (1.047, 2.966, -0.837)
+    with pytest.raises(ValueError):
+        SafetyLimits(joint_min_rad=(1.0, 0.0, 0.0), joint_max_rad=(0.0, 1.0, 1.0))
+
+
+# ------------------------------------------------------------------------------- property test
+
+any_float = st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from(
+    [POS_STOP_F, VEL_STOP_F, 1.047, -2.721, 2.966, 23.7, 35.55, 200.0, 10.0, 1e9, -0.0]
+)
+motors = st.builds(
+    MotorCmd, st.integers(0, 255), any_float, any_float, any_float, any_float, any_float
+)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(motors, min_size=20, max_size=20))
+def test_no_packet_leaves_outside_the_limits(wanted: list[MotorCmd]) -> None:
+    safety = Safety(LIMITS, GuardSettings(), FakeClock())
+    safety.on_state(state_with())
+    sent = safety.command(LowCmd(motors=wanted))
+    decoded = decode_low_cmd(encode_low_cmd(sent))  # what the robot would receive
+    assert violations(decoded, LIMITS) == []
+    for m, wanted_m in zip(decoded.motors[:12], wanted[:12], strict=True):
+        assert abs(m.tau) <= 35.55 and 0 <= m.kp <= 200.0 and 0 <= m.kd <= 10.0
+        assert -2.721 <= m.q <= 2.966 or (m.q == POS_STOP_F and m.kp == 0.0)
+        if math.isfinite(wanted_m.tau) and abs(wanted_m.tau) <= 23.0:  # in range: kept ± 1 LSB
+            assert abs(m.tau - wanted_m.tau) < 1 / 256 + 1e-6
+
+
+# ------------------------------------------------------------------------------------- guards
+
+
+def test_power_protect_counter_semantics() -> None:
+    hot = state_with(dq=(1.0,) * 12, tau=(9.0,) * 12)  # 108 W
+    cool = state_with()
+    assert measured_power_w(hot) == pytest.approx(108.0)
+    guard = PowerProtect(factor=1)
+    assert [guard.check(hot) for _ in range(6)] == [True] * 5 + [False]  # trips on the 6th
+    assert guard.counter == 6
+    for _ in range(10):
+        guard.check(hot)
+    assert guard.counter == 10  # saturates
+    results = [guard.check(cool) for _ in range(6)]
+    assert results == [False, False, False, False, True, True] and guard.counter == 4
+    assert PowerProtect(factor=0).limit_w == 100.0  # clamped to 1
+    assert PowerProtect(factor=50).limit_w == 1000.0  # clamped to 10
+    assert all(PowerProtect(factor=5).check(hot) for _ in range(20))
+
+
+def test_position_protect() -> None:
+    assert position_protect(state_with(), LIMITS) is None
+    q = list(SIT_Q)
+    q[8] = -2.721 + 0.05  # RR calf within 5° of its minimum
+    msg = position_protect(state_with(q=q), LIMITS)
+    assert msg is not None and msg.startswith("RR_2")
+    q[8] = -3.0
+    assert "RR_2" in position_protect(state_with(q=q), LIMITS)
+    assert position_protect(state_with(q=q), LIMITS, margin_rad=0.0) is not None
+
+
+def test_tilt_guard() -> None:
+    guard = TiltGuard(math.radians(15))
+    sit = (0.01, math.radians(-25), 0.0)
+    assert guard.check(state_with(rpy=sit)) is None  # no reference: envelope only
+    assert guard.check(state_with(rpy=(math.radians(35), 0.0, 0.0))) is not None
+    guard.set_reference(sit[0], sit[1])
+    assert guard.check(state_with(rpy=(0.01 + math.radians(14), sit[1], 0.0))) is None
+    assert "roll" in guard.check(state_with(rpy=(0.01 + math.radians(16), sit[1], 0.0)))
+    assert guard.check(state_with(rpy=(0.01, sit[1] - math.radians(16), 0.0))) is not None
+    assert guard.check(state_with(rpy=(float("nan"), 0.0, 0.0))) is not None
+
+
+def test_watchdog() -> None:
+    clock = FakeClock()
+    dog = Watchdog(0.02, clock)
+    assert not dog.fed and dog.expired()
+    dog.feed()
+    clock.t = 0.019
+    assert not dog.expired()
+    clock.t = 0.021
+    assert dog.expired() and dog.silence_s() == pytest.approx(0.021)
+    with pytest.raises(ValueError):
+        Watchdog(0.0, clock)
+
+
+def test_safety_supervisor_latches_and_damps() -> None:
+    clock = FakeClock()
+    safety = Safety(LIMITS, GuardSettings(watchdog_s=0.02), clock)
+    wanted = LowCmd()
+    wanted.motors[0] = MotorCmd(0x0A, 0.0, 0.0, 1.0, 20.0, 1.0)
+    assert safety.command(wanted) == damping_cmd()  # no state yet: damping, but no fault
+    assert safety.fault is None
+    safety.on_state(state_with())
+    assert safety.command(wanted).motors[0] == MotorCmd(0x0A, 0.0, 0.0, 1.0, 20.0, 1.0)
+    clock.t = 0.015
+    safety.on_state(state_with())
+    clock.t = 0.036  # 21 ms of silence
+    assert safety.command(wanted) == damping_cmd()
+    assert "no valid LowState for 21 ms" in safety.fault
+    safety.on_state(state_with())  # states come back: still latched
+    assert safety.command(wanted) == damping_cmd()
+    safety.reset()
+    assert safety.command(wanted).motors[0].mode == 0x0A
+
+
+@pytest.mark.parametrize(
+    ("state", "needle"),
+    [
+        (state_with(rpy=(math.radians(40), 0.0, 0.0)), "tipping"),
+        (state_with(temperature=95), "overheating"),
+        (state_with(mode=0x08), "overheating"),
+    ],
+)
+def test_state_guards_trip_the_supervisor(state: LowState, needle: str) -> None:
+    safety = Safety(LIMITS, GuardSettings(), FakeClock())
+    assert safety.on_state(state) is not None
+    assert needle in safety.fault
+    assert safety.command(LowCmd()) == damping_cmd()
+
+
+def test_power_guard_in_supervisor_and_trip_from_outside() -> None:
+    safety = Safety(LIMITS, GuardSettings(power_factor=1.0), FakeClock())
+    hot = state_with(dq=(1.0,) * 12, tau=(9.0,) * 12)
+    faults = [safety.on_state(hot) for _ in range(6)]
+    assert faults[:5] == [None] * 5 and "power protection" in faults[5]
+    other = Safety(LIMITS, GuardSettings(), FakeClock())
+    other.on_state(state_with())
+    other.trip("operator pressed stop")
+    other.trip("second reason")
+    assert other.fault == "operator pressed stop"
+    assert other.command(LowCmd()) == damping_cmd()
+
+
+def test_guard_settings_from_robot_settings() -> None:
+    g = GuardSettings.from_mapping({"watchdog_s": 0.05, "tilt_limit_deg": 10.0, "rate_hz": 1000})
+    assert g.watchdog_s == 0.05 and g.tilt_limit_deg == 10.0 and g.power_factor == 5.0
