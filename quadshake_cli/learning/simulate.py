@@ -1,0 +1,105 @@
+"""Robot-free in-silico training: a SimulatedUser answers the queries a selector picks, a belief
+learns; used by the tests and bench/bench_learning.py (the study runs the real thing)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from quadshake_cli.handshake.params import ParameterRanges
+from quadshake_cli.learning.belief import SampleBelief
+from quadshake_cli.learning.features import features
+from quadshake_cli.learning.query import select_query
+from quadshake_cli.learning.simulated_user import SimulatedUser
+from quadshake_cli.learning.user_model import Answer
+
+PAPER_PERTURBATIONS = (2.0, 0.5, 40.0)  # cm, Hz, N/m
+
+
+def paper_candidates(
+    rng: np.random.Generator,
+    ranges: ParameterRanges = ParameterRanges(),
+    random_count: int = 12,
+    passive_stiffness: Sequence[float] = (30.0, 115.0, 200.0),
+) -> np.ndarray:
+    """The paper's candidate set, (random_count + passive, 3) in cm, Hz, N/m: uniform in the active
+    ranges, then passive handshakes (a = f = 0) at the given stiffnesses."""
+    low = np.array([ranges.amplitude_cm.low, ranges.frequency_hz.low, ranges.stiffness.low])
+    high = np.array([ranges.amplitude_cm.high, ranges.frequency_hz.high, ranges.stiffness.high])
+    active = low + rng.random((random_count, 3)) * (high - low)
+    passive = np.column_stack(
+        [np.zeros(len(passive_stiffness)), np.zeros(len(passive_stiffness)), passive_stiffness]
+    )
+    return np.vstack([active, passive])
+
+
+@dataclass
+class TrainingRun:
+    """What one simulated training phase produced: pairs as shown (A, B), answers, update times (s)."""
+
+    pairs: list[tuple[int, int]] = field(default_factory=list)
+    answers: list[Answer] = field(default_factory=list)
+    update_s: list[float] = field(default_factory=list)
+
+
+def run_training(
+    user: SimulatedUser,
+    belief: SampleBelief,
+    candidates: np.ndarray,
+    n_pairs: int,
+    strategy: str,
+    rng: np.random.Generator,
+    counterbalance: bool = True,
+) -> TrainingRun:
+    """n_pairs queries picked by `strategy`, answered by `user`, learnt by `belief` (in place).
+    rng drives the selector, the A/B order and the user's answers (the belief has its own)."""
+    phi = features(candidates, user.ranges)
+    run = TrainingRun()
+    for _ in range(n_pairs):
+        i, j = select_query(strategy, belief, phi, run.pairs, rng)
+        if counterbalance and rng.random() < 0.5:
+            i, j = j, i
+        choice = user.choose(candidates[i], candidates[j], rng)
+        start = time.perf_counter()
+        belief.update(phi[i], phi[j], choice)
+        run.update_s.append(time.perf_counter() - start)
+        run.pairs.append((i, j))
+        run.answers.append(Answer(phi[i], phi[j], choice))
+    return run
+
+
+def validation_variants(
+    optimum_parameters: np.ndarray,
+    ranges: ParameterRanges = ParameterRanges(),
+    perturbations: Sequence[float] = PAPER_PERTURBATIONS,
+) -> np.ndarray:
+    """The 6 validation handshakes (6, 3): one parameter at a time −/+ its perturbation, clipped to
+    the protocol's range (amplitude and frequency of a passive optimum to [0, max])."""
+    base = np.asarray(optimum_parameters, dtype=float)
+    passive = base[0] == 0.0 and base[1] == 0.0
+    bounds = [
+        (0.0 if passive else ranges.amplitude_cm.low, ranges.amplitude_cm.high),
+        (0.0 if passive else ranges.frequency_hz.low, ranges.frequency_hz.high),
+        (ranges.stiffness.low, ranges.stiffness.high),
+    ]
+    variants = []
+    for k, delta in enumerate(perturbations):
+        for sign in (-1.0, 1.0):
+            v = base.copy()
+            v[k] = np.clip(v[k] + sign * delta, *bounds[k])
+            variants.append(v)
+    return np.array(variants)
+
+
+def validation_win_rate(
+    user: SimulatedUser,
+    optimum_parameters: np.ndarray,
+    perturbations: Sequence[float] = PAPER_PERTURBATIONS,
+) -> float:
+    """Expected share of the 6 validation pairs in which the user prefers the optimum (noise and
+    lapses included; a variant equal to the optimum after clipping counts as ½)."""
+    variants = validation_variants(optimum_parameters, user.ranges, perturbations)
+    return float(np.mean([user.probability_a(optimum_parameters, v) for v in variants]))
