@@ -381,6 +381,13 @@ def decode_low_cmd(data: bytes, encrypt_crc: bool = False, strict: bool = True) 
 # -------------------------------------------------------------------------------------- LowState
 
 
+def _clamp_ints(values, low: int, high: int) -> list[int]:
+    """Each value clamped to [low, high] and truncated toward zero; NaN → 0."""
+    return [
+        int(x) if low <= x <= high else (0 if x != x else low if x < low else high) for x in values
+    ]
+
+
 def _clamp_int(value: float, low: int, high: int) -> int:
     if value != value:
         return 0
@@ -406,12 +413,12 @@ def encode_low_state(state: LowState) -> bytes:
     if len(imu_f) != 13:
         raise WireError("Imu needs 4 quaternion, 3 gyroscope, 3 accelerometer and 3 rpy values")
     motor_values: list = [0] * (_STATE_MOTOR_FIELDS * N_MOTORS)
-    motor_values[0::9] = [_clamp_int(x, 0, 255) for x in mode]
+    motor_values[0::9] = _clamp_ints(mode, 0, 255)
     motor_values[1::9], motor_values[2::9], motor_values[5::9], motor_values[6::9] = floats
-    motor_values[3::9] = [_clamp_int(x, -32768, 32767) for x in ddq]
+    motor_values[3::9] = _clamp_ints(ddq, -32768, 32767)
     motor_values[4::9] = _fixed_list(tau_est, TAU_SCALE, -32768, 32767)
-    motor_values[7::9] = [_clamp_int(x, -32768, 32767) for x in ddq_raw]
-    motor_values[8::9] = [_clamp_int(x, -128, 127) for x in temp]
+    motor_values[7::9] = _clamp_ints(ddq_raw, -32768, 32767)
+    motor_values[8::9] = _clamp_ints(temp, -128, 127)
     buf = bytearray(LOW_STATE_LENGTH)
     try:
         _LOW_STATE.pack_into(
@@ -432,11 +439,9 @@ def encode_low_state(state: LowState) -> bytes:
             _clamp_int(bms.soc, 0, 255),
             _clamp_int(bms.current, -(2**31), 2**31 - 1),
             bms.cycle,
-            *(_clamp_int(t, -128, 127) for t in bms.bq_ntc),
-            *(_clamp_int(t, -128, 127) for t in bms.mcu_ntc),
-            *(_clamp_int(mv / 32, 0, 255) for mv in bms.cell_vol),
-            *(_clamp_int(f, -32768, 32767) for f in state.foot_force),
-            *(_clamp_int(f, -32768, 32767) for f in state.foot_force_est),
+            *_clamp_ints((*bms.bq_ntc, *bms.mcu_ntc), -128, 127),
+            *_clamp_ints([mv / 32 for mv in bms.cell_vol], 0, 255),
+            *_clamp_ints((*state.foot_force, *state.foot_force_est), -32768, 32767),
             state.tick & 0xFFFFFFFF,
             bytes(state.wireless_remote),
             state.reserve,
