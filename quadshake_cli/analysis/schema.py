@@ -1,0 +1,94 @@
+"""Names, labels and checks for the two tidy DataFrames every analysis function takes.
+
+handshakes: one row per performed handshake — subject, group, phase, category, trial, slot,
+amplitude_cm, frequency_hz, stiffness, is_passive, chosen (True / False / NaN when no choice applies
+or the answer was "about equal") and the metric columns of METRICS.
+
+subjects: one row per subject — subject, group, optimum_amplitude_cm, optimum_frequency_hz,
+optimum_stiffness, rating (happy / neutral / displeased, NaN if not given), validation_wins,
+validation_pairs.
+"""
+
+from __future__ import annotations
+
+GROUPS = ("female", "male", "undisclosed")
+GROUP_LABELS = {"female": "F", "male": "M", "undisclosed": "U", "total": "T"}
+PHASES = ("training", "optimized", "validation")
+CATEGORIES = ("learning", "testing", "optimized")
+CATEGORY_LABELS = {"learning": "Learning phase", "testing": "Testing", "optimized": "Optimized"}
+RATINGS = ("happy", "neutral", "displeased")
+RATING_SCORE = {"displeased": 0.0, "neutral": 1.0, "happy": 2.0}
+PARAMETERS = ("amplitude_cm", "frequency_hz", "stiffness")
+OPTIMUM = {p: f"optimum_{p}" for p in PARAMETERS}
+PARAMETER_LABELS = {
+    "amplitude_cm": "Amplitude [cm]",
+    "frequency_hz": "Frequency [Hz]",
+    "stiffness": "Stiffness [N/m]",
+}
+
+# The metrics of Table III and the correlation matrix, with their labels (unit in brackets).
+METRICS = {
+    "amplitude_error_pct": "Amplitude error [%]",
+    "frequency_error_pct": "Frequency error [%]",
+    "dtw_m": "DTW [m]",
+    "mean_abs_torque_nm": "Mean torque [N·m]",
+    "plv": "PLV",
+}
+EXTRA_METRICS = {
+    "amplitude_error_signed_pct": "Signed amplitude error [%]",
+    "frequency_error_signed_pct": "Signed frequency error [%]",
+    "dtw_mean_m": "DTW / |P| [m]",
+    "plv_phase_rad": "PLV phase ψ [rad]",
+    "mean_abs_power_w": "Mean power [W]",
+}
+
+HANDSHAKE_COLUMNS = (
+    "subject",
+    "group",
+    "phase",
+    "category",
+    "trial",
+    "slot",
+    *PARAMETERS,
+    "is_passive",
+    "chosen",
+)
+SUBJECT_COLUMNS = ("subject", "group", *OPTIMUM.values(), "rating")
+
+
+class SchemaError(ValueError):
+    """A DataFrame lacks columns or holds values the analysis does not know."""
+
+
+def _check(frame, required, name: str) -> None:
+    missing = [c for c in required if c not in frame.columns]
+    if missing:
+        raise SchemaError(f"{name} DataFrame lacks columns: {', '.join(missing)}")
+
+
+def check_handshakes(frame, metrics=()) -> None:
+    """Raise SchemaError unless ``frame`` is a handshakes table with the given metric columns."""
+    _check(frame, (*HANDSHAKE_COLUMNS, *metrics), "handshakes")
+    for column, allowed in (("group", GROUPS), ("phase", PHASES), ("category", CATEGORIES)):
+        bad = sorted(set(frame[column].dropna()) - set(allowed))
+        if bad:
+            raise SchemaError(f"handshakes.{column} has unknown values {bad}; allowed {allowed}")
+
+
+def check_subjects(frame) -> None:
+    """Raise SchemaError unless ``frame`` is a subjects table."""
+    _check(frame, SUBJECT_COLUMNS, "subjects")
+    bad = sorted(set(frame["rating"].dropna()) - set(RATINGS))
+    if bad:
+        raise SchemaError(f"subjects.rating has unknown values {bad}; allowed {RATINGS}")
+    bad = sorted(set(frame["group"].dropna()) - set(GROUPS))
+    if bad:
+        raise SchemaError(f"subjects.group has unknown values {bad}; allowed {GROUPS}")
+
+
+def present_groups(frame) -> list[str]:
+    """female and male always (the paper's columns), undisclosed only when someone is in it."""
+    groups = ["female", "male"]
+    if (frame["group"] == "undisclosed").any():
+        groups.append("undisclosed")
+    return groups
