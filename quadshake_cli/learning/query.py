@@ -7,6 +7,7 @@ from collections.abc import Iterable
 import numpy as np
 
 from quadshake_cli.learning.belief import SampleBelief
+from quadshake_cli.learning.user_model import sigmoid
 
 STRATEGIES = ("random", "information_gain")
 
@@ -41,7 +42,7 @@ def mutual_information(
         np.asarray(candidate_features, dtype=float)
     )  # (n_samples, n_candidates)
     delta = rewards[:, pairs[:, 0]] - rewards[:, pairs[:, 1]]
-    p = 1.0 / (1.0 + np.exp(-belief.beta * delta))
+    p = sigmoid(belief.beta * delta)
     return _binary_entropy(p.mean(axis=0)) - _binary_entropy(p).mean(axis=0)
 
 

@@ -17,6 +17,7 @@ import numpy as np
 from quadshake_cli.handshake.params import Handshake, ParameterRanges
 from quadshake_cli.learning.features import as_parameters, features, parameters
 from quadshake_cli.learning.optimum import maximize_separable_quadratic
+from quadshake_cli.learning.user_model import sigmoid
 
 Params = Handshake | Sequence[float] | np.ndarray
 
@@ -89,7 +90,7 @@ class SimulatedUser:
     def probability_a(self, params_a: Params, params_b: Params) -> float:
         """P(this person prefers A over B), lapses included."""
         du = float(self.utility(params_a)) - float(self.utility(params_b))
-        p = 1.0 / (1.0 + np.exp(-self.beta * du))
+        p = float(sigmoid(self.beta * du))
         return (1.0 - self.lapse_rate) * p + 0.5 * self.lapse_rate
 
     def choose(self, params_a: Params, params_b: Params, rng: np.random.Generator) -> int:

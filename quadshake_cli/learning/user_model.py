@@ -20,6 +20,11 @@ A_PREFERRED = 0
 B_PREFERRED = 1
 
 
+def sigmoid(x: np.ndarray | float) -> np.ndarray | float:
+    """σ(x) = 1 / (1 + e^(−x)), computed as ½(1 + tanh(x/2)) so it never overflows."""
+    return 0.5 * (1.0 + np.tanh(0.5 * np.asarray(x)))
+
+
 def log_sigmoid(x: np.ndarray) -> np.ndarray:
     """log σ(x) = −log(1 + e^(−x)) = min(x, 0) − log(1 + e^(−|x|)), stable for large |x|."""
     return np.minimum(x, 0.0) - np.log1p(np.exp(-np.abs(x)))
