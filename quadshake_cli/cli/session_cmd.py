@@ -131,6 +131,7 @@ def start(
     ),
     virtual_subject: int = VIRTUAL,
     no_input: bool = NO_INPUT,
+    pilot: bool = typer.Option(False, "--pilot", help="Mark the data as a pilot (not the study)."),
     gui: bool = GUI,
     robot_ip: str = ROBOT_IP,
     robot_port: int = ROBOT_PORT,
@@ -160,7 +161,9 @@ def start(
     if virtual_subject is not None:
         metadata["virtual_subject_seed"] = virtual_subject
     runner = SessionRunner(records, make_robot, responder)
-    runner.start(p, seed=seed, backend=backend, metadata=metadata, simulated=backend == "sim")
+    runner.start(
+        p, seed=seed, backend=backend, metadata=metadata, simulated=backend == "sim", pilot=pilot
+    )
     env.message(f"subject {subject}: seed {seed}, records in {records.path}")
     _run(env, runner, records)
 
@@ -253,6 +256,7 @@ def show(
     from quadshake_cli.study.session import Session
 
     records = SessionRecords(sessions_dir, subject).require()
+    records.check_summary()  # a corrupted summary is reported, never rewritten
     summary = Session.from_events(records.events()).summary()
     console = env_of(ctx).out()
     for renderable in session_tables(summary):

@@ -67,6 +67,8 @@ class SessionScreen:
             self.live.update(status_panel(status), refresh=True)
             return
         # Not a terminal (a log, a pipe, a test): one line per change of phase, trial or answer.
+        if status.pilot and not self._last_line:
+            self.console.print("PILOT / SIMULATED DATA — not a real subject", markup=False)
         line = (
             f"[{status.phase}] {status.trial} {status.index}/{status.total} "
             f"{status.slot} {status.handshake} | last: {status.last_answer}"

@@ -32,30 +32,13 @@ class StudyLearner:
         self.seed = seed
         self.candidate_features = features(candidates, ranges)
 
-    def _belief_class(self):
-        from quadshake_cli.learning import IdealPointBelief, LinearBelief
-
-        return IdealPointBelief if self.settings.model == "ideal_point" else LinearBelief
-
     def belief(self, answers: list[tuple[Handshake, Handshake, str]]):
         """The belief after these (A, B, answer) triples, answer in A / B / equal."""
-        from quadshake_cli.learning import Answer
+        from quadshake_cli.learning import Answer, fit_belief
 
-        s = self.settings
         rng = np.random.default_rng([self.seed, SEED_BELIEF, len(answers)])
-        belief = self._belief_class()(
-            3,
-            rng,
-            samples=s.samples,
-            burnin=s.burnin,
-            thin=s.thin,
-            beta=s.beta,
-            proposal_std=s.proposal_std,
-            equal_answers=s.equal_answers,
-        )
-        for a, b, answer in answers:
-            belief.add(Answer.from_handshakes(a, b, ANSWER_CODES[answer], self.ranges))
-        return belief
+        coded = [Answer.from_handshakes(a, b, ANSWER_CODES[x], self.ranges) for a, b, x in answers]
+        return fit_belief(self.settings, coded, rng)
 
     def next_pair(self, belief, asked: set[frozenset], trial: int) -> tuple[int, int]:
         """Indices of the next pair of candidates (never one already asked while others remain)."""
@@ -70,43 +53,44 @@ class StudyLearner:
         """The handshake to show in phase 2 and what the learner says about it."""
         from quadshake_cli.learning import optimum
 
-        result = optimum(belief, self.candidate_features, self.ranges, mode=self.settings.optimum)
-        a, f, k = (float(v) for v in result.parameters)
-        duration = self.ranges.duration_s
-        if self.settings.optimum == "candidates":
-            handshake = self.candidates[int(result.index)]
+        result = optimum(belief, self.ranges, self.candidates, mode=self.settings.optimum)
+        if result.index is not None:
+            handshake = self.candidates[result.index]
         else:
-            handshake = Handshake(round(a, 1), round(f, 2), float(round(k)), duration)
+            p = result.parameters
+            passive = p["amplitude_cm"] == 0.0 and p["frequency_hz"] == 0.0
+            a = 0.0 if passive else round(p["amplitude_cm"], 1)
+            f = 0.0 if passive else round(p["frequency_hz"], 2)
+            handshake = Handshake(a, f, float(round(p["stiffness"])), self.ranges.duration_s)
             handshake = handshake.validated(self.ranges)
-        details: dict[str, Any] = {"mode": self.settings.optimum, "model": self.settings.model}
-        if getattr(result, "index", None) is not None:
+        details: dict[str, Any] = {
+            "mode": self.settings.optimum,
+            "model": self.settings.model,
+            "expected_reward": float(result.expected_reward),
+            "learned": {k: float(v) for k, v in result.parameters.items()},
+        }
+        if result.index is not None:
             details["candidate"] = int(result.index)
-        intervals = getattr(result, "intervals", None)
-        if intervals is not None:
+        if result.intervals is not None:
             details["interval90"] = {
-                name: [float(lo), float(hi)]
-                for name, (lo, hi) in zip(PARAMETERS, intervals, strict=True)
+                k: [float(lo), float(hi)] for k, (lo, hi) in result.intervals.items()
             }
         return handshake, details
 
     def summary(self, belief) -> dict[str, Any]:
-        """What a belief event records: the mean direction / ideal point and the current best."""
-        from quadshake_cli.learning import optimum
+        """What a belief event records: the mean direction (linear) or ideal point, the current best."""
+        from quadshake_cli.learning import optimum, parameters
 
-        out: dict[str, Any] = {"mean": [float(x) for x in np.atleast_1d(belief.mean)]}
-        best = optimum(belief, self.candidate_features, self.ranges, mode="candidates")
-        out["best_candidate"] = int(best.index)
-        out["best"] = dict(zip(PARAMETERS, (float(v) for v in best.parameters), strict=True))
+        best = optimum(belief, self.ranges, self.candidates, mode="candidates")
+        out: dict[str, Any] = {
+            "model": self.settings.model,
+            "mean": [float(x) for x in np.atleast_1d(belief.mean)],
+            "best_candidate": int(best.index),
+            "best": {k: float(v) for k, v in best.parameters.items()},
+        }
         if self.settings.model == "ideal_point":
-            from quadshake_cli.learning import parameters
-
-            out["ideal_point"] = dict(
-                zip(
-                    PARAMETERS,
-                    (float(v) for v in parameters(belief.mean_ideal_point, self.ranges)),
-                    strict=True,
-                )
-            )
+            ideal = parameters(belief.mean_ideal_point, self.ranges)
+            out["ideal_point"] = dict(zip(PARAMETERS, (float(v) for v in ideal), strict=True))
         return out
 
     def display(self, event: dict[str, Any]) -> list[tuple[str, str]]:

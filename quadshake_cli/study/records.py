@@ -158,6 +158,12 @@ class SessionRecords:
             raise CorruptRecords(f"{path} is not a session summary; it was left untouched")
         return data
 
+    def check_summary(self) -> None:
+        """Raise CorruptRecords if session.yaml exists and cannot be read (a missing one is fine:
+        a crash before the first summary; it is rebuilt from the events)."""
+        if (self.path / SESSION_FILE).exists():
+            self.read_summary()
+
     # --- handshakes -------------------------------------------------------------------------
     def handshake_path(self, name: str) -> Path:
         """A new CSV path handshakes/<name>.csv; a replay gets <name>-r1.csv, -r2, … (never reused)."""

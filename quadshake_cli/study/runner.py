@@ -104,6 +104,7 @@ class SessionRunner:
         backend: str,
         metadata: dict[str, Any],
         simulated: bool,
+        pilot: bool = False,
     ) -> None:
         """Create the subject's records (refusing an existing subject) and record the start."""
         self.records.create()
@@ -116,7 +117,7 @@ class SessionRunner:
                 "subject": self.records.subject,
                 "seed": seed,
                 "backend": backend,
-                "pilot": bool(self.responder.pilot or simulated),
+                "pilot": bool(self.responder.pilot or pilot),
                 "simulated": simulated,
                 "responder": type(self.responder).__name__,
                 "tool_version": __version__,
@@ -131,6 +132,7 @@ class SessionRunner:
     def resume(self, backend: str) -> None:
         """Continue a session from its events; its protocol is the snapshot taken at the start."""
         self.records.require()
+        self.records.check_summary()  # a corrupted summary stops here, untouched
         self._load()
         assert self.session is not None
         if self.session.status == "complete":
@@ -159,7 +161,7 @@ class SessionRunner:
         self.status = Status(
             subject=self.session.subject,
             records=str(self.records.path),
-            pilot=bool(started["pilot"]),
+            pilot=bool(started["pilot"] or started["simulated"]),
             backend=started["backend"],
         )
         self.records.write_summary(self.session.summary())
@@ -402,12 +404,14 @@ class SessionRunner:
                 return key
 
     def _perform_missing(self, robot: Robot, trial: Trial) -> None:
+        trial = self.session.trials[trial.id]  # the events are newer than any Trial held
         done = trial.performed_slots()
         for slot in trial.handshakes:
             if slot not in done:
                 self._perform(robot, trial, slot, replay=0)
 
     def _replay(self, robot: Robot, trial: Trial) -> None:
+        trial = self.session.trials[trial.id]
         replays = max((p.get("replay", 0) for p in trial.performances), default=0) + 1
         for slot in trial.handshakes:
             self._perform(robot, trial, slot, replay=replays)
