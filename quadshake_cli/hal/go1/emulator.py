@@ -1,0 +1,428 @@
+"""A Go1 on loopback: answers Unitree's low-level UDP protocol from a simulated robot.
+
+``Go1Emulator`` binds a UDP port (127.0.0.1:8007 by default), validates every LowCmd (length,
+head, level flag, CRC, bms.off), applies it to a *plant* for one control period and answers one
+LowState from the same socket to the sender, as the real robot's board does. Fault injection: drop
+rate, delay and jitter, corrupted CRCs, truncated packets, silence after N answers.
+
+``PyBulletPlant`` is the plant of record: the simulator's own PyBullet Go1 (hal/sim/world.py, the
+same URDF and stand pose) driven by the motor law each motor applies on the real robot,
+
+    τ = tau + Kp·(q_des − q) + Kd·(dq_des − dq)   (mode 0x0A; PosStopF / VelStopF drop their term)
+    τ = −kd_damping·dq                              (mode 0x00, damping)
+
+clamped to the motor limits, with an optional virtual hand (hal/sim/hand.py) that reaches for
+the raised paw, grasps it, shakes and lets go.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import select
+import socket
+import threading
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from quadshake_cli.hal.go1.safety import SafetyLimits, violations
+from quadshake_cli.hal.go1.wire import (
+    LOW_STATE_LENGTH,
+    MODE_SERVO,
+    N_JOINTS,
+    N_MOTORS,
+    POS_STOP_F,
+    VEL_STOP_F,
+    BadCrc,
+    BmsState,
+    Imu,
+    LowCmd,
+    LowState,
+    MotorState,
+    WireError,
+    decode_low_cmd,
+    encode_low_state,
+)
+
+DEFAULT_HOST = "127.0.0.1"
+DEFAULT_PORT = 8007
+MOTOR_TORQUE_NM: tuple[float, ...] = (23.7, 23.7, 35.55) * 4
+DAMPING_KD = (
+    1.0  # N·m·s/rad, the emulator's passive damping in mode 0x00 (not documented by Unitree)
+)
+
+
+def motor_torques(
+    cmd: LowCmd,
+    q: Sequence[float],
+    dq: Sequence[float],
+    limits: Sequence[float] = MOTOR_TORQUE_NM,
+    damping_kd: float = DAMPING_KD,
+) -> list[float]:
+    """The torque (N·m) each of the 12 motors applies for ``cmd`` at angles q (rad), rates dq."""
+    out = []
+    for i in range(N_JOINTS):
+        m = cmd.motors[i]
+        if m.mode == MODE_SERVO:
+            t = m.tau
+            if m.kp != 0.0 and m.q != POS_STOP_F:
+                t += m.kp * (m.q - q[i])
+            if m.kd != 0.0:
+                t += m.kd * ((0.0 if m.dq == VEL_STOP_F else m.dq) - dq[i])
+        else:
+            t = -damping_kd * dq[i]
+        lim = limits[i]
+        out.append(0.0 if t != t else -lim if t < -lim else lim if t > lim else t)
+    return out
+
+
+class Plant(Protocol):
+    """Something that takes one LowCmd, advances one control period and reports the LowState."""
+
+    def apply(self, cmd: LowCmd) -> LowState: ...
+
+    def close(self) -> None: ...
+
+
+@dataclass(frozen=True)
+class Faults:
+    """drop_rate: share of answers not sent; delay_s / jitter_s: s added to every answer (jitter
+    uniform in [0, jitter_s]); corrupt_rate: share sent with a broken CRC; truncate_rate: share
+    cut short; silence_after: stop answering after this many answers (None = never)."""
+
+    drop_rate: float = 0.0
+    delay_s: float = 0.0
+    jitter_s: float = 0.0
+    corrupt_rate: float = 0.0
+    truncate_rate: float = 0.0
+    silence_after: int | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("drop_rate", "corrupt_rate", "truncate_rate"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"{name} must lie in [0, 1]")
+        if self.delay_s < 0 or self.jitter_s < 0:
+            raise ValueError("delay and jitter must be ≥ 0 s")
+
+
+@dataclass
+class EmulatorStats:
+    """received: datagrams; rejected: invalid LowCmds (not applied); answered: LowStates sent;
+    dropped / corrupted / truncated: fault injection; limit_violations: valid LowCmds that break
+    the safety limits (applied anyway, as a robot would); silenced: not answered after N."""
+
+    received: int = 0
+    rejected: int = 0
+    applied: int = 0
+    answered: int = 0
+    dropped: int = 0
+    corrupted: int = 0
+    truncated: int = 0
+    limit_violations: int = 0
+    silenced: int = 0
+
+
+class Go1Emulator:
+    """The UDP side. plant: the simulated robot; host/port: where to listen; faults: injection;
+    rng: randomness of the faults; limits: what counts as a limit violation."""
+
+    def __init__(
+        self,
+        plant: Plant,
+        host: str = DEFAULT_HOST,
+        port: int = DEFAULT_PORT,
+        faults: Faults | None = None,
+        rng: np.random.Generator | None = None,
+        limits: SafetyLimits | None = None,
+        accept_encrypted_crc: bool = True,
+    ) -> None:
+        self.plant = plant
+        self.faults = faults or Faults()
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.limits = limits or SafetyLimits()
+        self.accept_encrypted_crc = accept_encrypted_crc
+        self.stats = EmulatorStats()
+        self.last_cmd: LowCmd | None = None
+        self.last_state: LowState | None = None
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            sock.bind((host, port))
+        except OSError:
+            sock.close()
+            raise
+        sock.setblocking(False)
+        self._sock = sock
+        self._pending: list[tuple[float, int, bytes, tuple[str, int]]] = []
+        self._seq = 0
+        self._running = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._lock = threading.Lock()
+
+    @property
+    def address(self) -> tuple[str, int]:
+        return self._sock.getsockname()
+
+    # -- one datagram ---------------------------------------------------------------------------
+    def _decode(self, data: bytes) -> LowCmd:
+        try:
+            return decode_low_cmd(data)
+        except BadCrc:
+            if not self.accept_encrypted_crc:
+                raise
+            return decode_low_cmd(data, encrypt_crc=True)
+
+    def handle(self, data: bytes, source: tuple[str, int], now_s: float) -> None:
+        """Validate, apply and answer one datagram (the reply may be queued for later)."""
+        st, faults, rng = self.stats, self.faults, self.rng
+        st.received += 1
+        try:
+            cmd = self._decode(data)
+        except WireError:
+            st.rejected += 1
+            return
+        if violations(cmd, self.limits):
+            st.limit_violations += 1
+        with self._lock:
+            state = self.plant.apply(cmd)
+        st.applied += 1
+        self.last_cmd, self.last_state = cmd, state
+        if faults.silence_after is not None and st.answered >= faults.silence_after:
+            st.silenced += 1
+            return
+        if faults.drop_rate and rng.random() < faults.drop_rate:
+            st.dropped += 1
+            return
+        packet = encode_low_state(state)
+        if faults.corrupt_rate and rng.random() < faults.corrupt_rate:
+            b = bytearray(packet)
+            b[int(rng.integers(22, 800))] ^= 0x5A
+            packet = bytes(b)
+            st.corrupted += 1
+        if faults.truncate_rate and rng.random() < faults.truncate_rate:
+            packet = packet[: int(rng.integers(1, LOW_STATE_LENGTH))]
+            st.truncated += 1
+        delay = faults.delay_s + (faults.jitter_s * rng.random() if faults.jitter_s else 0.0)
+        if delay <= 0.0:
+            self._send(packet, source)
+        else:
+            self._seq += 1
+            heapq.heappush(self._pending, (now_s + delay, self._seq, packet, source))
+
+    def _send(self, packet: bytes, to: tuple[str, int]) -> None:
+        try:
+            self._sock.sendto(packet, to)
+            self.stats.answered += 1
+        except OSError:
+            pass
+
+    def _flush_due(self, now_s: float) -> None:
+        pending = self._pending
+        while pending and pending[0][0] <= now_s:
+            _, _, packet, to = heapq.heappop(pending)
+            self._send(packet, to)
+
+    # -- serving --------------------------------------------------------------------------------
+    def serve(self, clock=None) -> None:
+        """Answer datagrams until ``stop()`` (call from the thread that should serve)."""
+        import time
+
+        clock = clock or time.perf_counter
+        self._running.set()
+        sock = self._sock
+        while self._running.is_set():
+            now = clock()
+            timeout = 0.05
+            if self._pending:
+                timeout = max(0.0, min(timeout, self._pending[0][0] - now))
+            readable, _, _ = select.select([sock], [], [], timeout)
+            if readable:
+                while True:
+                    try:
+                        data, source = sock.recvfrom(4096)
+                    except (BlockingIOError, InterruptedError):
+                        break
+                    except OSError:
+                        break
+                    self.handle(data, source, clock())
+            self._flush_due(clock())
+
+    def start(self) -> Go1Emulator:
+        """Serve in a background thread."""
+        self._thread = threading.Thread(target=self.serve, name="go1-emulator", daemon=True)
+        self._thread.start()
+        while not self._running.is_set():
+            threading.Event().wait(0.001)
+        return self
+
+    def stop(self) -> None:
+        self._running.clear()
+        if self._thread is not None:
+            self._thread.join(timeout=2.0)
+            self._thread = None
+
+    def close(self) -> None:
+        self.stop()
+        self._sock.close()
+        self.plant.close()
+
+    def __enter__(self) -> Go1Emulator:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+# ----------------------------------------------------------------------------------- the plant
+
+
+class PyBulletPlant:
+    """The simulator's PyBullet Go1, stepped once per LowCmd (dt_s each), spawned standing.
+
+    hand: a HandParams for a virtual person (None: nobody); the hand is cued once the FR leg has
+    been in torque mode (kp = 0) and still for ``cue_quiet_s`` s, and told the robot stopped
+    ``hand_hold_s`` s after it grasped. rng: the hand's randomness. gui: PyBullet's viewer.
+    """
+
+    def __init__(
+        self,
+        hand=None,
+        rng: np.random.Generator | None = None,
+        dt_s: float = 0.001,
+        gui: bool = False,
+        damping_kd: float = DAMPING_KD,
+        cue_quiet_s: float = 3.5,
+        hand_hold_s: float = 3.3,
+        poses=None,
+    ) -> None:
+        from quadshake_cli.hal.sim.posture import PoseSettings, design, stand_up
+        from quadshake_cli.hal.sim.world import SimWorld, robots_dir
+
+        self.world = SimWorld(gui=gui, dt_s=dt_s)
+        self.dt_s = dt_s
+        self.pose_settings = poses or PoseSettings.from_yaml(robots_dir() / "go1.yaml")
+        self.poses = design(self.pose_settings)
+        stand_up(self.world, self.poses, self.pose_settings)
+        self.hand_params = hand
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.damping_kd = damping_kd
+        self.cue_quiet_s = cue_quiet_s
+        self.hand_hold_s = hand_hold_s
+        self.t_s = 0.0
+        self.hand = None
+        self.hands_done = 0
+        self._quiet_s = 0.0
+        self._hand_t0 = 0.0
+        self._foot_prev: tuple[float, float, float] | None = None
+        self._lin_prev = (0.0, 0.0, 0.0)
+        calf = self.world.calf_link["FR"]
+        self._calf = calf
+
+    def _fr_foot(self) -> tuple[float, float, float]:
+        pb, w = self.world.pb, self.world
+        pos, orn = pb.getLinkState(
+            w.robot, self._calf, computeForwardKinematics=1, physicsClientId=w.cid
+        )[4:6]
+        from quadshake_cli.hal.sim.world import quat_to_matrix
+
+        r = quat_to_matrix(orn)
+        return (pos[0] - 0.213 * r[0][2], pos[1] - 0.213 * r[1][2], pos[2] - 0.213 * r[2][2])
+
+    def _update_hand(self, cmd: LowCmd) -> tuple | None:
+        """Advance the virtual person; the force (N, world) on the foot and its point."""
+        if self.hand_params is None:
+            return None
+        from quadshake_cli.hal.sim.hand import GONE, VirtualHand
+
+        dt = self.dt_s
+        foot = self._fr_foot()
+        prev = self._foot_prev or foot
+        foot_v = tuple((a - b) / dt for a, b in zip(foot, prev, strict=True))
+        self._foot_prev = foot
+        torque_mode = all(
+            cmd.motors[i].mode == MODE_SERVO and cmd.motors[i].kp == 0.0 for i in range(3)
+        )
+        speed = math.sqrt(sum(v * v for v in foot_v))
+        if self.hand is None:
+            self._quiet_s = self._quiet_s + dt if (torque_mode and speed < 0.05) else 0.0
+            if self._quiet_s >= self.cue_quiet_s:
+                rest = (foot[0] + 0.30, foot[1] - 0.05, foot[2] - 0.25)
+                self.hand = VirtualHand(self.hand_params, rest, dt, self.rng)
+                self._hand_t0 = self.t_s
+                self.hand.cue(0.0)
+                self._quiet_s = 0.0
+            return None
+        hand = self.hand
+        t = self.t_s - self._hand_t0
+        if hand.grasp_s is not None and t - hand.grasp_s >= self.hand_hold_s:
+            hand.robot_stopped(t)  # idempotent: the first call counts
+        force = hand.step(t, foot, foot_v)
+        if hand.state == GONE:
+            self.hand = None
+            self.hands_done += 1
+        return (force, foot) if force is not None else None
+
+    def apply(self, cmd: LowCmd) -> LowState:
+        w = self.world
+        q, dq = w.joint_states()
+        tau = motor_torques(cmd, q, dq, damping_kd=self.damping_kd)
+        push = self._update_hand(cmd)
+        if push is not None:
+            w.apply_foot_force("FR", push[0], push[1])
+        w.step(tau)
+        self.t_s += self.dt_s
+        return self._state(tau)
+
+    def _state(self, tau: list[float]) -> LowState:
+        from quadshake_cli.hal.sim.world import quat_to_matrix, roll_pitch
+
+        w = self.world
+        q, dq = w.joint_states()
+        _, quat = w.trunk_pose()
+        lin, ang = w.base_velocity()
+        r = quat_to_matrix(quat)
+        acc_w = tuple((a - b) / self.dt_s for a, b in zip(lin, self._lin_prev, strict=True))
+        self._lin_prev = tuple(lin)
+        spec = (acc_w[0], acc_w[1], acc_w[2] + 9.81)
+
+        def body(v) -> tuple[float, float, float]:
+            return tuple(r[0][i] * v[0] + r[1][i] * v[1] + r[2][i] * v[2] for i in range(3))
+
+        roll, pitch = roll_pitch(quat)
+        x, y, z, qw = quat
+        yaw = math.atan2(2 * (qw * z + x * y), 1 - 2 * (y * y + z * z))
+        motors = tuple(
+            MotorState(MODE_SERVO, q[i], dq[i], 0.0, tau[i], 35) for i in range(N_JOINTS)
+        ) + (MotorState(),) * (N_MOTORS - N_JOINTS)
+        return LowState(
+            motors=motors,
+            imu=Imu((qw, x, y, z), body(ang), body(spec), (roll, pitch, yaw), 40),
+            bms=BmsState(1, 2, 1, 90, -2000, 12, (30, 30), (32, 32), (3900,) * 8 + (0, 0)),
+            tick=int(self.t_s * 1000) & 0xFFFFFFFF,
+        )
+
+    def close(self) -> None:
+        self.world.close()
+
+
+def run_emulator(
+    host: str = DEFAULT_HOST,
+    port: int = DEFAULT_PORT,
+    faults: Faults | None = None,
+    hand=None,
+    seed: int = 0,
+    gui: bool = False,
+) -> EmulatorStats:
+    """Serve a PyBullet Go1 on host:port until Ctrl-C; the final counters (for the CLI)."""
+    rng = np.random.default_rng(seed)
+    plant = PyBulletPlant(hand=hand, rng=np.random.default_rng([seed, 1]), gui=gui)
+    emulator = Go1Emulator(plant, host, port, faults, rng)
+    try:
+        emulator.serve()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        emulator.close()
+    return emulator.stats
