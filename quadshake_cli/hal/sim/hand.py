@@ -8,11 +8,14 @@ Model (world frame, SI units), integrated at the control rate beside the physics
 * Grasping closes a stiff grip, a spring–damper (k_grip, c_grip) between the hand and the foot; its
   reaction is applied to the foot as an external force. Right after closing, the person takes hold:
   x_ref glides ``grasp_pull_cm`` down (the little tug that loads the paw, and that trips the grasp rule).
-* The person's own motion: x_ref = anchor + A(t)·sin(φ + advance)·ẑ, with an adaptive-frequency
-  phase oscillator (Righetti et al. 2006 style) driven by the paw's vertical motion as the person
-  perceives it, ``delay_s`` late:  φ̇ = ω + K·F·cos φ,  ω̇ = K·F·cos φ + (ω_pref − ω)/τ_ω,
-  F = perceived motion / its running amplitude, K = entrainment·K_MAX. The person compensates part of
-  their delay (advance = anticipation·ω·delay). A passive person (amplitude 0) has no motion of their own.
+* The person's own motion: x_ref = anchor + A(t)·sin φ·ẑ, with an adaptive-frequency phase
+  oscillator (after Righetti, Buchli & Ijspeert 2006) driven by what the arm feels: the paw's height
+  relative to the person's intended hand height, ``delay_s`` late, high-passed and normalised (F):
+  φ̇ = ω + K·F·cos φ',  ω̇ = K·F·cos φ' + (ω_pref − ω)/τ_ω,  K = entrainment·K_MAX, where φ' is the
+  oscillator's phase at the perceived moment plus the uncompensated part of the delay,
+  (1 − anticipation)·ω·delay. The robot's part of F locks the person's phase (and partly their
+  frequency) to the robot's; their own part averages out. A passive person (amplitude 0) moves
+  nothing of their own but still follows the robot through the arm's compliance.
 * When the robot stops shaking, the person notices ``delay_s`` later, stops, and lets go
   ``release_after_s`` after that; the hand then leaves the paw.
 """
@@ -30,6 +33,9 @@ K_MAX_RADPS = 4.0 * math.pi
 FREQUENCY_MEMORY_S = 2.0
 #: Time constant (s) of the running mean / amplitude estimate of the perceived paw motion.
 PERCEPTION_S = 0.4
+#: Paw displacement (m) that gives a unit drive to the oscillator, and the largest drive.
+DRIVE_SCALE_M = 0.03
+DRIVE_MAX = 2.0
 #: Seconds over which the person's own amplitude ramps up, and down when stopping.
 RAMP_S = 0.3
 GRIP_CLOSE_S = 0.03  # s, grip stiffness ramps in
@@ -58,7 +64,7 @@ class HandParams:
     stiffness_npm: float = 300.0
     damping_nspm: float = 22.5
     delay_s: float = 0.12
-    entrainment: float = 0.5
+    entrainment: float = 0.2
     anticipation: float = 0.7
     reach_after_s: float = 0.3
     reach_s: float = 0.5
@@ -95,7 +101,7 @@ class HandParams:
             stiffness_npm=stiffness,
             damping_nspm=float(rng.uniform(0.05, 0.1)) * stiffness,
             delay_s=float(rng.uniform(0.1, 0.15)),
-            entrainment=float(rng.uniform(0.2, 0.8)),
+            entrainment=float(rng.uniform(0.0, 0.3)),
             anticipation=float(rng.uniform(0.4, 1.0)),
             reach_after_s=float(rng.uniform(0.2, 1.0)),
             reach_s=float(rng.uniform(0.4, 0.8)),
@@ -144,14 +150,15 @@ class VirtualHand:
         self.omega = 2.0 * math.pi * self.freq_hz
         self._omega_pref = self.omega
         self._gain = params.entrainment * K_MAX_RADPS
-        self._advance_share = params.anticipation * params.delay_s
+        self._lag_rad_per_omega = (1.0 - params.anticipation) * params.delay_s
         n = max(1, round(params.delay_s / dt_s))
-        self._delay_line = [0.0] * n
+        self._delay_line = [(0.0, 0.0)] * n
         self._delay_i = 0
         self._mean = 0.0
         self._power = 0.0
         self._envelope = 0.0
-        self._shaking = False
+        self._grip_force_z = 0.0
+        self._weight_n = params.load_share * params.mass_kg * GRAVITY_MPS2
 
     # -- events from the robot -----------------------------------------------------------------
     def cue(self, t_s: float) -> None:
@@ -199,38 +206,37 @@ class VirtualHand:
             return None
 
         held = t_s - self.grasp_s  # type: ignore[operator]
-        # perception: the paw's height, delay_s ago, around its running mean
+        # perception: how far the paw is from where the person means their hand to be (what the
+        # arm feels as force), delay_s ago, around its running mean; with the phase of that moment
         line, i = self._delay_line, self._delay_i
-        seen = line[i]
-        line[i] = foot[2]
+        seen, seen_phase = line[i]
+        line[i] = (foot[2] - self.anchor[2], self.phase)
         self._delay_i = (i + 1) % len(line)
         if held < p.delay_s:
-            seen = self.anchor[2]
+            seen = 0.0
         a = dt / PERCEPTION_S
         self._mean += a * (seen - self._mean)
-        dev = seen - self._mean
-        self._power += a * (dev * dev - self._power)
-        scale = math.sqrt(2.0 * self._power)
-        drive = dev / scale if scale > 0.005 else dev / 0.005
+        drive = (seen - self._mean) / DRIVE_SCALE_M
+        drive = -DRIVE_MAX if drive < -DRIVE_MAX else (DRIVE_MAX if drive > DRIVE_MAX else drive)
 
-        # the person's own rhythm: starts after the tug, stops when the robot is seen to stop
+        # the person's rhythm runs from the grasp; their own motion ramps in after the tug and out
+        # when they see the robot stop
         stopping = t_s >= self._stop_seen_s
-        if not self._shaking and held >= PULL_S + p.delay_s:
-            self._shaking = True
-        if self._shaking:
-            target_env = 0.0 if stopping else 1.0
+        target_env = 0.0 if (stopping or held < PULL_S + p.delay_s) else 1.0
+        env = self._envelope
+        if env != target_env:
             step_env = dt / RAMP_S
-            env = self._envelope
             self._envelope = (
                 min(target_env, env + step_env)
                 if env < target_env
                 else max(target_env, env - step_env)
             )
-            cos_phase = math.cos(self.phase)
-            coupling = self._gain * drive * cos_phase
-            self.phase += (self.omega + coupling) * dt
-            self.omega += (coupling + (self._omega_pref - self.omega) / FREQUENCY_MEMORY_S) * dt
-        own = self.amp_m * self._envelope * math.sin(self.phase + self.omega * self._advance_share)
+        # phase of the perceived moment, advanced by the part of the delay the person does not
+        # compensate (anticipation 1: compares with the phase it had then → locks without lag)
+        coupling = self._gain * drive * math.cos(seen_phase + self._lag_rad_per_omega * self.omega)
+        self.phase += (self.omega + coupling) * dt
+        self.omega += (coupling + (self._omega_pref - self.omega) / FREQUENCY_MEMORY_S) * dt
+        own = self.amp_m * self._envelope * math.sin(self.phase)
         pull = p.grasp_pull_cm / 100.0 * _minimum_jerk(held / PULL_S)
         prev_ref_z = self.ref[2]
         self.ref[0], self.ref[1] = self.anchor[0], self.anchor[1]
@@ -253,16 +259,16 @@ class VirtualHand:
         # dynamics: semi-implicit Euler of the hand mass
         kg, cg = p.grip_stiffness_npm * grip, p.grip_damping_nspm * grip
         ka, ca = p.stiffness_npm, p.damping_nspm
-        x, v = self.x, self.v
-        force_on_foot = [0.0, 0.0, 0.0]
-        weight = p.load_share * p.mass_kg * GRAVITY_MPS2
-        inv_m = 1.0 / p.mass_kg
-        for k in range(3):
-            f_grip = kg * (foot[k] - x[k]) + cg * (foot_v[k] - v[k])
-            ref_v = ref_vz if k == 2 else 0.0
-            f_arm = ka * (self.ref[k] - x[k]) + ca * (ref_v - v[k])
-            f = f_grip + f_arm - (weight if k == 2 else 0.0)
-            v[k] += f * inv_m * dt
-            x[k] += v[k] * dt
-            force_on_foot[k] = -f_grip
-        return (force_on_foot[0], force_on_foot[1], force_on_foot[2])
+        x, v, ref = self.x, self.v, self.ref
+        gx = kg * (foot[0] - x[0]) + cg * (foot_v[0] - v[0])
+        gy = kg * (foot[1] - x[1]) + cg * (foot_v[1] - v[1])
+        gz = kg * (foot[2] - x[2]) + cg * (foot_v[2] - v[2])
+        k = dt / p.mass_kg
+        v[0] += (gx + ka * (ref[0] - x[0]) - ca * v[0]) * k
+        v[1] += (gy + ka * (ref[1] - x[1]) - ca * v[1]) * k
+        v[2] += (gz + ka * (ref[2] - x[2]) + ca * (ref_vz - v[2]) - self._weight_n) * k
+        x[0] += v[0] * dt
+        x[1] += v[1] * dt
+        x[2] += v[2] * dt
+        self._grip_force_z = gz
+        return (-gx, -gy, -gz)

@@ -16,7 +16,7 @@ import numpy as np
 
 from quadshake_cli.hal.recording import STATES, Recording
 from quadshake_cli.hal.robot import GraspTimeout, RobotFault, StateListener
-from quadshake_cli.hal.sim.hand import GONE, HOLDING, IDLE, REACHING, HandParams, VirtualHand
+from quadshake_cli.hal.sim.hand import GONE, HOLDING, IDLE, HandParams, VirtualHand
 from quadshake_cli.hal.sim.posture import (
     GO1_TORQUE_LIMITS_12,
     PoseSettings,
@@ -95,6 +95,8 @@ class SimRobot:
         self.support_margin_m: float | None = None
         self.sim_time_s = 0.0
         self.last_hand: VirtualHand | None = None
+        #: when a list, _run appends (tau, hand force, force point) per step (bench/bench_sim.py replays it)
+        self.command_log: list[tuple] | None = None
 
     # -- lifecycle ------------------------------------------------------------------------------
     @property
@@ -152,6 +154,17 @@ class SimRobot:
             self.world.restore(self._sit_state)
         return self._run(handshake, on_state)
 
+    def perform_free_air(
+        self, handshake: Handshake, on_state: StateListener | None = None
+    ) -> Recording:
+        """Shake without a hand: the shake starts as soon as the grasp detector is armed (its
+        nominal torques known), as if it had tripped. For tracking checks and calibration."""
+        if not self._prepared:
+            self.prepare()
+        if self.restore_between and self._sit_state is not None:
+            self.world.restore(self._sit_state)
+        return self._run(handshake, on_state, free_air=True)
+
     def relax(self) -> None:
         """Lower the paw to the ground and sit with four feet down."""
         if self._world is None or not self._prepared:
@@ -208,7 +221,9 @@ class SimRobot:
             if lag > 0:
                 time.sleep(lag)
 
-    def _run(self, handshake: Handshake, on_state: StateListener | None) -> Recording:
+    def _run(
+        self, handshake: Handshake, on_state: StateListener | None, free_air: bool = False
+    ) -> Recording:
         w = self.world
         pb, cid, body = w.pb, w.cid, w.robot
         ctrl = self.controller
@@ -225,7 +240,7 @@ class SimRobot:
         calf = w.calf_link["FR"]
         torque_mode, world_frame = pb.TORQUE_CONTROL, pb.WORLD_FRAME
         get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
-        get_pose, get_vel = pb.getBasePositionAndOrientation, pb.getBaseVelocity
+        get_pose = pb.getBasePositionAndOrientation
         apply_force, step_sim = pb.applyExternalForce, pb.stepSimulation
         roll0, pitch0 = self.sit_attitude or (0.0, 0.0)
         tilt_limit = self.tilt_limit_rad
@@ -233,7 +248,7 @@ class SimRobot:
         sin, cos, atan2, asin = math.sin, math.cos, math.atan2, math.asin
 
         hand = None
-        if self.hand is not None:
+        if self.hand is not None and not free_air:
             origin, quat = w.trunk_pose()
             foot0 = self._foot_world(origin, quat, p_nom)
             rest = tuple(foot0[i] + HAND_REST_OFFSET_M[i] for i in range(3))
@@ -257,6 +272,7 @@ class SimRobot:
         q_sit, lim = self.poses.paw, GO1_TORQUE_LIMITS_12
         support = range(3, 12)
         axis_fixed: tuple[float, float] | None = None
+        log = self.command_log
         while True:
             if stop.is_set():
                 self._damp()
@@ -292,6 +308,7 @@ class SimRobot:
             z_d = ax * (p_d[0] - pnx) + az * (p_d[2] - pnz)
             z = ax * (p[0] - pnx) + az * (p[2] - pnz)
             hlx = hly = hlz = hand_z = nan
+            force = foot = None
             if hand is not None:
                 hstate = hand.state
                 if hstate != GONE and (hstate != IDLE or t_s >= hand.reach_start_s):
@@ -302,13 +319,13 @@ class SimRobot:
                     wr1 = r10 * bx + r11 * by + r12 * bz
                     wr2 = r20 * bx + r21 * by + r22 * bz
                     foot = (pos[0] + wr0, pos[1] + wr1, pos[2] + wr2)
-                    if hstate in (HOLDING, REACHING):
-                        lin, ang = get_vel(body, physicsClientId=cid)
+                    if hstate == HOLDING:
+                        # the trunk barely moves: the foot's world velocity is R v
                         vx, vy, vz = out.v
                         foot_v = (
-                            lin[0] + ang[1] * wr2 - ang[2] * wr1 + r00 * vx + r01 * vy + r02 * vz,
-                            lin[1] + ang[2] * wr0 - ang[0] * wr2 + r10 * vx + r11 * vy + r12 * vz,
-                            lin[2] + ang[0] * wr1 - ang[1] * wr0 + r20 * vx + r21 * vy + r22 * vz,
+                            r00 * vx + r01 * vy + r02 * vz,
+                            r10 * vx + r11 * vy + r12 * vz,
+                            r20 * vx + r21 * vy + r22 * vz,
                         )
                     else:
                         foot_v = (0.0, 0.0, 0.0)
@@ -328,6 +345,8 @@ class SimRobot:
                         hand_z = hand_z0 + hand.ref[2] - hand.anchor[2]
             set_motors(body, joints, torque_mode, forces=tau, physicsClientId=cid)
             step_sim(physicsClientId=cid)
+            if log is not None:
+                log.append((tau, force, foot))
             v, tq = out.v, out.tau
             add_row(
                 (
@@ -338,6 +357,8 @@ class SimRobot:
             )  # fmt: skip
             step_i += 1
 
+            if free_air and detector.ready:
+                detector.tripped = True  # free air: start as if grasped
             new = sm.advance(tq, pitch)
             if not cued and hand is not None and detector.ready:
                 hand.cue(step_i * dt)
@@ -355,7 +376,12 @@ class SimRobot:
                     break
             if state == WAITING and step_i >= timeout_steps:
                 self.sim_time_s = sim0 + step_i * dt
-                raise GraspTimeout(f"no grasp detected in {self.grasp_timeout_s:g} s of waiting")
+                error = GraspTimeout(
+                    f"no grasp detected in {self.grasp_timeout_s:g} s of waiting "
+                    f"({self.grasp.detector} rule); the paw is at its waiting pose"
+                )
+                error.recording = _recording(rows, None, ctrl.rate_hz, {"backend": "sim"})  # type: ignore[attr-defined]
+                raise error
             if self.realtime and step_i % 20 == 0:
                 self._pace(t_wall0, step_i * dt)
         self.sim_time_s = sim0 + step_i * dt

@@ -15,7 +15,7 @@ from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
 
 
 def sine_fit(x: np.ndarray, fs_hz: float, f_min_hz: float = 0.5, f_max_hz: float = 6.0):
-    """Least-squares sine fit of x (after removing a linear trend): (amplitude, frequency Hz).
+    """Least-squares fit of a sine plus a linear trend to x: (amplitude, frequency Hz).
 
     The frequency is the peak of a zero-padded Hann spectrum in [f_min, f_max], refined by a
     golden-section search on the least-squares residual; the amplitude is that of the best sine.
@@ -26,16 +26,18 @@ def sine_fit(x: np.ndarray, fs_hz: float, f_min_hz: float = 0.5, f_max_hz: float
     if n < 8 or not np.all(np.isfinite(x)):
         return 0.0, math.nan
     t = np.arange(n) / fs_hz
-    x = x - np.polyval(np.polyfit(t, x, 1), t)
-    if float(np.ptp(x)) < 1e-6:
+    x = x - x.mean()
+    detrended = x - np.polyval(np.polyfit(t, x, 1), t)
+    if float(np.ptp(detrended)) < 1e-6:
         return 0.0, math.nan
-    spectrum = np.abs(np.fft.rfft(x * np.hanning(n), 1 << 16))
+    spectrum = np.abs(np.fft.rfft(detrended * np.hanning(n), 1 << 16))
     freqs = np.fft.rfftfreq(1 << 16, 1.0 / fs_hz)
     band = (freqs >= f_min_hz) & (freqs <= f_max_hz)
     f0 = float(freqs[band][np.argmax(spectrum[band])])
 
     def fit(f: float) -> tuple[float, float]:
-        basis = np.column_stack([np.sin(2 * np.pi * f * t), np.cos(2 * np.pi * f * t), np.ones(n)])
+        w = 2 * np.pi * f * t
+        basis = np.column_stack([np.sin(w), np.cos(w), np.ones(n), t])
         coef, *_ = np.linalg.lstsq(basis, x, rcond=None)
         resid = float(np.sum((x - basis @ coef) ** 2))
         return resid, float(math.hypot(coef[0], coef[1]))
