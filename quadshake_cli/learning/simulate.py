@@ -38,11 +38,13 @@ def paper_candidates(
 
 @dataclass
 class TrainingRun:
-    """What one simulated training phase produced: pairs as shown (A, B), answers, update times (s)."""
+    """What one simulated training phase produced: pairs as shown (A, B), answers, and the time of
+    each belief update in s (wall clock, and CPU time of this process)."""
 
     pairs: list[tuple[int, int]] = field(default_factory=list)
     answers: list[Answer] = field(default_factory=list)
     update_s: list[float] = field(default_factory=list)
+    update_cpu_s: list[float] = field(default_factory=list)
 
 
 def run_training(
@@ -63,9 +65,10 @@ def run_training(
         if counterbalance and rng.random() < 0.5:
             i, j = j, i
         choice = user.choose(candidates[i], candidates[j], rng)
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         belief.update(phi[i], phi[j], choice)
         run.update_s.append(time.perf_counter() - start)
+        run.update_cpu_s.append(time.process_time() - start_cpu)
         run.pairs.append((i, j))
         run.answers.append(Answer(phi[i], phi[j], choice))
     return run
