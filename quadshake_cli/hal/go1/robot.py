@@ -354,7 +354,7 @@ class Go1Robot:
             "grasp_detector": self.grasp.detector,
             "tau_source": "tauEst",
             "wall_s": time.perf_counter() - t_wall0,
-            "link": dict(vars(link.stats)) if link is not None else {},
+            "link": {**vars(link.stats), "dropped": link.stats.dropped} if link is not None else {},
         }
         recording = buffer.recording(sm.grasp_s, meta)
         if paw.timed_out:
