@@ -1,4 +1,5 @@
-"""`make demo`: the main job, shown on a simulator — grows with the project.
+"""`make demo`: a whole session on the simulator with a virtual subject, unattended, then its records
+and their analysis — the main job, end to end, in a temporary folder.
 
 Usage: python bench/demo.py --dir TMPDIR
 """
@@ -8,19 +9,61 @@ from __future__ import annotations
 import argparse
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 
-def quadshake(*args: str) -> None:
+def quadshake(*args: str, check: bool = True) -> int:
     print(f"\n$ quadshake {' '.join(args)}", flush=True)
-    subprocess.run([sys.executable, "-m", "quadshake_cli", *args], check=True)
+    return subprocess.run([sys.executable, "-m", "quadshake_cli", *args], check=check).returncode
+
+
+def has_command(*words: str) -> bool:
+    probe = subprocess.run(
+        [sys.executable, "-m", "quadshake_cli", *words, "--help"], capture_output=True
+    )
+    return probe.returncode == 0
 
 
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--dir", required=True, help="temporary folder for the demo's records")
     args = parser.parse_args()
+    root = Path(args.dir)
+    sessions = root / "sessions"
+    start = time.perf_counter()
     quadshake("protocol", "show", "chappuis2024")
-    del args
+    quadshake("robot", "try", "--backend", "sim", "--subject-seed", "1")
+    quadshake(
+        "session",
+        "start",
+        "--subject",
+        "demo01",
+        "--virtual-subject",
+        "1",
+        "--no-input",
+        "--seed",
+        "1",
+        "--sessions-dir",
+        str(sessions),
+    )
+    quadshake("session", "show", "demo01", "--sessions-dir", str(sessions))
+    quadshake(
+        "session", "refit", "demo01", "--model", "ideal-point", "--sessions-dir", str(sessions)
+    )
+    if has_command("simulate"):
+        quadshake("simulate", "--subjects", "5", "--out", str(root / "study"), "--seed", "1")
+    elif quadshake(
+        "analyze",
+        "--sessions-dir",
+        str(sessions),
+        "--out",
+        str(root / "report"),
+        "--include-pilot",
+        check=False,
+    ):
+        print("(analysis not available in this build yet)")
+    print(f"\ndemo finished in {time.perf_counter() - start:.0f} s; records in {root}")
 
 
 if __name__ == "__main__":

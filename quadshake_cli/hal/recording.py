@@ -89,12 +89,26 @@ class Recording:
         data.update(z_d_m=self.z_d, z_m=self.z, hand_z_m=self.hand_z, pitch_rad=self.pitch)
         return pd.DataFrame(data, columns=list(COLUMNS))
 
+    def csv_text(self) -> str:
+        """The CSV: a header of COLUMNS, then one row per sample (floats to 7 significant digits)."""
+        columns = [self.t]
+        for name in VECTOR_COLUMNS:
+            values = getattr(self, name)
+            columns += [values[:, 0], values[:, 1], values[:, 2]]
+        columns += [self.z_d, self.z, self.hand_z, self.pitch]
+        table = np.column_stack(columns).tolist()
+        states = np.asarray(STATES)[self.state].tolist()
+        row = "%.7g,%s," + ",".join(["%.7g"] * (len(COLUMNS) - 2))
+        lines = [",".join(COLUMNS)]
+        lines += [row % (r[0], state, *r[1:]) for r, state in zip(table, states, strict=True)]
+        return "\n".join(lines) + "\n"
+
     def save_csv(self, path: Path) -> None:
         """Write atomically: temp file, fsync, rename; a crash leaves the old file or the new one."""
         path = Path(path)
         tmp = path.with_name(f".{path.name}.tmp")
         with open(tmp, "w", newline="") as fh:
-            self.to_frame().to_csv(fh, index=False, float_format="%.7g")
+            fh.write(self.csv_text())
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)

@@ -138,15 +138,17 @@ class SessionRecords:
     def write_summary(self, summary: dict[str, Any]) -> None:
         import yaml
 
-        text = yaml.safe_dump(summary, sort_keys=False, allow_unicode=True, width=100)
+        dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml when present: 10× faster
+        text = yaml.dump(summary, Dumper=dumper, sort_keys=False, allow_unicode=True, width=100)
         atomic_write_text(self.path / SESSION_FILE, text, self.crash)
 
     def read_summary(self) -> dict[str, Any]:
         import yaml
 
         path = self.path / SESSION_FILE
+        loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
         try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8"))
+            data = yaml.load(path.read_text(encoding="utf-8"), Loader=loader)
         except FileNotFoundError:
             raise SessionNotFound(f"{path} does not exist") from None
         except yaml.YAMLError:
