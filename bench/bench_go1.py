@@ -5,6 +5,10 @@
 Prints one table: encode / decode of LowCmd (614 B) and LowState (807 B), the CRC alone (fast zlib
 path vs the table-driven reference), the safety clamp, and the client's per-tick total
 (clamp + encode LowCmd + decode LowState), each with its share of a 1 kHz period.
+
+Then the control loop itself against the PyBullet emulator, run in its own process on loopback:
+period p50 / p99 / max, share of missed deadlines, round trip (``--loop-s`` seconds, 20 by default,
+2 with ``--quick``; the robot stands under joint PD).
 """
 
 from __future__ import annotations
@@ -54,9 +58,55 @@ def per_call_us(fn, number: int, repeat: int) -> float:
     return min(timeit.repeat(fn, number=number, repeat=repeat)) / number * 1e6
 
 
+def loop_timing(seconds: float, rate_hz: float) -> dict[str, float]:
+    """Run the ControlLoop for ``seconds`` against an emulator subprocess on 127.0.0.1."""
+    import socket
+    import subprocess
+    import time
+
+    from quadshake_cli.hal.go1.link import RobotAddress, UdpLink
+    from quadshake_cli.hal.go1.loop import ControlLoop
+    from quadshake_cli.hal.go1.safety import GuardSettings, Safety
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    code = (
+        "from quadshake_cli.hal.go1.emulator import run_emulator; "
+        f"run_emulator('127.0.0.1', {port})"
+    )
+    root = Path(__file__).resolve().parents[1]
+    proc = subprocess.Popen([sys.executable, "-c", code], cwd=root)
+    link = UdpLink(RobotAddress("127.0.0.1", port), local_host="127.0.0.1")
+    try:
+        deadline = time.monotonic() + 30.0
+        while link.last_state is None and time.monotonic() < deadline:  # emulator starting
+            link.send(LowCmd())
+            link.wait(0.05)
+        if link.last_state is None:
+            raise RuntimeError("the emulator did not answer")
+        stand = (0.0, 0.8, -1.6) * 4
+        hold = LowCmd([MotorCmd(0x0A, q, 0.0, 0.0, 100.0, 2.0) for q in stand] + [MotorCmd()] * 8)
+        safety = Safety(SafetyLimits(), GuardSettings(watchdog_s=0.1), time.perf_counter)
+        loop = ControlLoop(link, safety, rate_hz=rate_hz)
+        loop.set_behaviour(lambda state, t: hold)
+        loop.start()
+        time.sleep(seconds)
+        loop.stop(damping_ticks=1)
+        summary = loop.stats.summary(loop.period_s)
+        summary["fault"] = safety.fault or "none"  # type: ignore[assignment]
+        return summary
+    finally:
+        link.close()
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    parser.add_argument("--loop-s", type=float, default=None, help="s of loop timing (0: skip)")
+    parser.add_argument("--rate", type=float, default=1000.0, help="loop rate, Hz (1000 or 500)")
     args = parser.parse_args(argv)
     number, repeat = (500, 3) if args.quick else (5000, 7)
 
@@ -91,6 +141,22 @@ def main(argv: list[str] | None = None) -> int:
         if name.startswith("crc32_words_reference"):
             note = f"{us / fast:.0f}× the zlib path"
         print(f"{name:40s} {us:9.2f} {us / 10:9.2f}%  {note}")
+    seconds = args.loop_s if args.loop_s is not None else (2.0 if args.quick else 20.0)
+    if seconds > 0:
+        s = loop_timing(seconds, args.rate)
+        period = 1e6 / args.rate
+        print(f"\ncontrol loop at {args.rate:g} Hz for {seconds:g} s against the emulator process")
+        print(f"{'figure':40s} {'value':>12s}  target")
+        print(f"{'ticks':40s} {s['ticks']:12.0f}")
+        print(f"{'period p50 (µs)':40s} {s['period_p50_us']:12.1f}  {period:g}")
+        print(f"{'period p99 (µs)':40s} {s['period_p99_us']:12.1f}")
+        print(f"{'period max (µs)':40s} {s['period_max_us']:12.1f}")
+        print(f"{'period error p99 (µs)':40s} {s['period_error_p99_us']:12.1f}  <= 200")
+        print(f"{'missed deadlines (%)':40s} {100 * s['missed_share']:12.3f}  <= 0.1")
+        print(f"{'no answer within the tick (%)':40s} {100 * s['no_reply_share']:12.3f}")
+        print(f"{'round trip p50 (µs)':40s} {s['round_trip_p50_us']:12.1f}")
+        print(f"{'round trip p99 (µs)':40s} {s['round_trip_p99_us']:12.1f}")
+        print(f"{'safety fault':40s} {s['fault']:>12s}")
     return 0
 
 

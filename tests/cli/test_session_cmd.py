@@ -184,7 +184,9 @@ def test_a_whole_session_typed_key_by_key(cli, tmp_path: Path):
     assert [b["answers"] for b in s["beliefs"]] == [1, 0, 1, 2, 3]
     v = s["validation"]
     opt_slots = [t["optimized_slot"] for t in s["trials"] if t["phase"] == "validation"]
-    assert v["optimized_wins"] == sum(slot == ans for slot, ans in zip(opt_slots, ["A", "B"], strict=True))
+    assert v["optimized_wins"] == sum(
+        slot == ans for slot, ans in zip(opt_slots, ["A", "B"], strict=True)
+    )
 
 
 def test_q_stops_safely_exit_130_and_resume_finishes(cli, tmp_path: Path):
