@@ -114,7 +114,7 @@ class LoopStats:
             "period_p99_us": pct(per, 99),
             "period_max_us": float(per.max()) * 1e6 if per.size else math.nan,
             "period_error_p99_us": pct(err, 99),
-            "missed_share": self.missed / max(1, self.ticks),
+            "missed_share": self.missed / max(1, self.ticks + self.missed),
             "no_reply_share": self.no_reply / max(1, self.ticks),
             "round_trip_p50_us": pct(rtt, 50),
             "round_trip_p99_us": pct(rtt, 99),

@@ -63,7 +63,7 @@ def test_loop_stats_summary() -> None:
     s = stats.summary(0.001)
     assert s["period_p50_us"] == pytest.approx(1000.0)
     assert s["period_max_us"] == pytest.approx(1200.0)
-    assert s["missed_share"] == pytest.approx(1 / 50) and s["no_reply_share"] == 0.5
+    assert s["missed_share"] == pytest.approx(1 / 51) and s["no_reply_share"] == 0.5
     assert s["round_trip_p50_us"] == pytest.approx(300.0)
 
 
