@@ -3,6 +3,8 @@ jitter, silence, and the refusals when there is no robot address or no robot."""
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 
@@ -80,6 +82,10 @@ def test_silence_during_the_wait_damps_and_raises() -> None:
         emu.faults = Faults(silence_after=emu.stats.answered + 200)
         with pytest.raises(RobotFault, match="no valid LowState"):
             go1.perform(SHAKE)
+        for _ in range(100):  # the loop's next tick (a few ms at most) sends damping
+            if emu.last_cmd == damping_cmd():
+                break
+            time.sleep(0.005)
         assert emu.last_cmd == damping_cmd()
 
 
