@@ -27,14 +27,14 @@ class Outcome:
     error: str | None
 
 
-def _run(job: Job, fs: float) -> Outcome:
+def _run(job: Job, fs: float | None) -> Outcome:
     try:
         return Outcome(job.path, recording_metrics(job.path, fs, job.is_passive), None)
     except (RecordingError, ValueError) as exc:
         return Outcome(job.path, None, str(exc))
 
 
-def _run_star(args: tuple[Job, float]) -> Outcome:
+def _run_star(args: tuple[Job, float | None]) -> Outcome:
     return _run(*args)
 
 
@@ -47,9 +47,12 @@ def default_workers() -> int:
 
 
 def analyse_files(
-    jobs: Sequence[Job], fs: float = 1000.0, workers: int | None = None
+    jobs: Sequence[Job], fs: float | None = None, workers: int | None = None
 ) -> list[Outcome]:
-    """Outcomes in the order of ``jobs``; workers = 1 runs in this process (no pool)."""
+    """Outcomes in the order of ``jobs``; workers = 1 runs in this process (no pool).
+
+    fs: sampling rate in Hz, None to infer it per file from t_s.
+    """
     workers = default_workers() if workers is None else max(1, int(workers))
     if workers == 1 or len(jobs) < 2:
         return [_run(job, fs) for job in jobs]

@@ -47,14 +47,23 @@ def belief_evolution(
     out_dir = Path(out_dir)
     paths: list[Path] = []
     arrays = {sid: _belief_array(trials) for sid, trials in beliefs.items() if len(trials)}
-    for sid, arr in arrays.items():
+    if arrays:  # one figure redrawn per subject: creating a figure costs more than drawing it
         fig, axes = plt.subplots(3, 1, figsize=(5, 6), sharex=True)
-        for i, param in enumerate(s.PARAMETERS):
-            axes[i].plot(np.arange(arr.shape[0]), arr[:, i], marker="o")
-            axes[i].set_ylabel(s.PARAMETER_LABELS[param])
+        lines = [ax.plot([], [], marker="o")[0] for ax in axes]
+        for ax, param in zip(axes, s.PARAMETERS, strict=True):
+            ax.set_ylabel(s.PARAMETER_LABELS[param])
         axes[-1].set_xlabel("Trial")
-        axes[0].set_title(f"Belief evolution — subject {sid}")
-        paths.append(_save(fig, out_dir / f"{prefix}_{sid}.png"))
+        for sid, arr in arrays.items():
+            for i, line in enumerate(lines):
+                line.set_data(np.arange(arr.shape[0]), arr[:, i])
+                axes[i].relim()
+                axes[i].autoscale_view()
+            axes[0].set_title(f"Belief evolution — subject {sid}")
+            path = out_dir / f"{prefix}_{sid}.png"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fig.savefig(path, dpi=100)
+            paths.append(path)
+        plt.close(fig)
     fig, axes = plt.subplots(3, 1, figsize=(6, 7), sharex=True)
     for sid, arr in arrays.items():
         for i in range(3):

@@ -17,7 +17,7 @@ from quadshake_cli.hal.recording import VECTOR_COLUMNS
 
 TORQUE_COLUMNS = VECTOR_COLUMNS["tau"]
 RATE_COLUMNS = VECTOR_COLUMNS["dq"]
-USED_COLUMNS = ("state", "z_d_m", "z_m", "hand_z_m", *TORQUE_COLUMNS, *RATE_COLUMNS)
+USED_COLUMNS = ("t_s", "state", "z_d_m", "z_m", "hand_z_m", *TORQUE_COLUMNS, *RATE_COLUMNS)
 PASSIVE_PEAK_TO_PEAK_M = 1e-4  # a commanded trajectory that moves less than this is passive
 
 METRIC_KEYS = (
@@ -61,6 +61,16 @@ def read_recording(path: Path):
         raise RecordingError(f"{path}: cannot read recording CSV ({exc})") from exc
 
 
+def sampling_rate(frame) -> float:
+    """The sampling rate in Hz from the median step of ``t_s``."""
+    if "t_s" not in frame.columns or len(frame) < 2:
+        raise RecordingError("cannot infer the sampling rate: no t_s column or too few samples")
+    step = float(np.median(np.diff(frame["t_s"].to_numpy(dtype=float))))
+    if not step > 0:
+        raise RecordingError("t_s does not increase: cannot infer the sampling rate")
+    return 1.0 / step
+
+
 def handshake_metrics(frame, fs: float = 1000.0, is_passive: bool | None = None) -> dict:
     """Every metric of one handshake from a Recording DataFrame sampled at ``fs`` Hz.
 
@@ -70,7 +80,8 @@ def handshake_metrics(frame, fs: float = 1000.0, is_passive: bool | None = None)
     cells and D/|P| in m), PLV with ψ in rad and its source ("hand" where the hand's motion is known,
     else "foot"), torque N·m, power W. Raises RecordingError when the frame cannot be analysed.
     """
-    missing = [c for c in USED_COLUMNS if c not in frame.columns and c not in RATE_COLUMNS]
+    optional = ("t_s", *RATE_COLUMNS)
+    missing = [c for c in USED_COLUMNS if c not in frame.columns and c not in optional]
     if missing:
         raise RecordingError(f"missing columns: {', '.join(missing)}")
     shaking = (frame["state"] == "shaking").to_numpy()
@@ -131,10 +142,14 @@ def handshake_metrics(frame, fs: float = 1000.0, is_passive: bool | None = None)
     }
 
 
-def recording_metrics(path: Path, fs: float = 1000.0, is_passive: bool | None = None) -> dict:
-    """handshake_metrics of the Recording CSV at ``path``; RecordingError names the file."""
+def recording_metrics(path: Path, fs: float | None = None, is_passive: bool | None = None) -> dict:
+    """handshake_metrics of the Recording CSV at ``path``; RecordingError names the file.
+
+    fs: sampling rate in Hz; None infers it from the t_s column (rounded to 0.1 Hz).
+    """
     frame = read_recording(path)
     try:
-        return handshake_metrics(frame, fs, is_passive)
+        rate = round(sampling_rate(frame), 1) if fs is None else fs
+        return handshake_metrics(frame, rate, is_passive)
     except RecordingError as exc:
         raise RecordingError(f"{path}: {exc}") from exc

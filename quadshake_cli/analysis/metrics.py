@@ -104,10 +104,17 @@ def _band_transform(n: int, fs: float):
     return zoom, lo, df
 
 
+@functools.lru_cache(maxsize=16)
+def _hann(n: int) -> np.ndarray:
+    window = np.hanning(n)
+    window.setflags(write=False)
+    return window
+
+
 def _spectral_peak(x: np.ndarray, fs: float) -> float:
     """Hann window, zero-pad to 2¹⁶, peak in 0.5–6 Hz, parabolic interpolation of log magnitude."""
     zoom, first, df = _band_transform(x.shape[0], float(fs))
-    spectrum = np.abs(zoom(x * np.hanning(x.shape[0])))
+    spectrum = np.abs(zoom(x * _hann(x.shape[0])))
     k = 1 + int(np.argmax(spectrum[1:-1]))  # guard bins excluded from the search
     if spectrum[k] <= 0.0:
         return float("nan")

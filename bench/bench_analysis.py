@@ -1,0 +1,129 @@
+"""Benchmark of the analysis: DTW per 3000 × 3000 pair (compiled kernel vs numpy), and a full
+analysis of a 25-subject study (825 handshakes: metrics, tables, figures).
+
+    .venv/bin/python bench/bench_analysis.py            # full
+    .venv/bin/python bench/bench_analysis.py --quick    # fewer repeats, 5 subjects
+    .venv/bin/python bench/bench_analysis.py --sessions DIR   # analyse real records instead
+
+Targets: DTW <= 10 ms per pair; 825 handshakes analysed in <= 10 s wall on a 2-core machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from quadshake_cli.analysis import dtw as D  # noqa: E402
+
+DTW_TARGET_MS = 10.0
+STUDY_TARGET_S = 10.0
+
+
+def _timed(fn, repeats: int) -> float:
+    """Median wall time of fn() in ms."""
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(1e3 * (time.perf_counter() - t0))
+    return statistics.median(times)
+
+
+def bench_dtw(quick: bool) -> list[tuple[str, float, float, float]]:
+    rng = np.random.default_rng(0)
+    t = np.arange(3000) / 1000.0
+    x = 0.035 * np.sin(2 * np.pi * 1.53 * t)
+    y = 0.045 * np.sin(2 * np.pi * 1.6 * t - 0.3) + 0.002 * rng.standard_normal(3000)
+    have_c = D.kernel_available()
+    rows = []
+    for label, fn in (("D only", D.dtw), ("D and |P|", D.dtw_with_length)):
+        numpy_ms = _timed(lambda fn=fn: fn(x, y, backend="numpy"), 1 if quick else 3)
+        c_ms = _timed(lambda fn=fn: fn(x, y, backend="c"), 5 if quick else 30) if have_c else np.nan
+        if have_c:
+            assert fn(x, y, backend="c") == fn(x, y, backend="numpy"), "backends disagree"
+        rows.append((label, c_ms, numpy_ms, numpy_ms / c_ms))
+    return rows
+
+
+def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
+    from quadshake_cli.analysis import figures
+    from quadshake_cli.analysis.correlation import correlation_matrix
+    from quadshake_cli.analysis.loader import load_sessions
+    from quadshake_cli.analysis.report import study_tables, write_tables
+    from quadshake_cli.analysis.synthetic_study import write_synthetic_study
+
+    out: dict[str, float] = {}
+    with tempfile.TemporaryDirectory(prefix="qs-bench-") as tmp:
+        root = Path(tmp) / "sessions"
+        if sessions is None:
+            t0 = time.perf_counter()
+            write_synthetic_study(root, 5 if quick else 25, np.random.default_rng(1))
+            out["synthesize (not counted)"] = time.perf_counter() - t0
+        else:
+            root = sessions
+        report = Path(tmp) / "report"
+        t_start = time.perf_counter()
+        data = load_sessions(root, include_pilot=True)
+        t_metrics = time.perf_counter()
+        tables = study_tables(data.handshakes, data.subjects)
+        write_tables(tables, report)
+        t_tables = time.perf_counter()
+        figures.belief_evolution(data.beliefs, report)
+        figures.correlation_heatmap(
+            correlation_matrix(data.handshakes, data.subjects), report / "correlation.png"
+        )
+        figures.satisfaction_bars(data.subjects, report / "satisfaction.png")
+        figures.metric_distributions(data.handshakes, report / "metrics.png")
+        t_end = time.perf_counter()
+        out["handshakes"] = float(len(data.handshakes))
+        out["warnings"] = float(len(data.warnings))
+        out["load + metrics"] = t_metrics - t_start
+        out["tables"] = t_tables - t_metrics
+        out["figures"] = t_end - t_tables
+        out["total"] = t_end - t_start
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repeats, 5 subjects")
+    parser.add_argument("--sessions", type=Path, default=None, help="analyse this sessions folder")
+    args = parser.parse_args(argv)
+
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(
+        f"# bench_analysis ({'quick' if args.quick else 'full'}); CPUs {os.cpu_count()}, "
+        f"load average {load:.2f} at start"
+    )
+    print()
+    print("DTW, one 3000 × 3000 pair (median ms)")
+    print(f"{'':12} {'compiled':>10} {'numpy':>10} {'numpy/comp':>11} {'target':>8}")
+    for label, c_ms, np_ms, ratio in bench_dtw(args.quick):
+        print(f"{label:12} {c_ms:10.2f} {np_ms:10.1f} {ratio:10.1f}× {DTW_TARGET_MS:7.0f}")
+    if not D.kernel_available():
+        print("(no C compiler: compiled column is NaN, the numpy kernel is in use)")
+    print()
+    study = bench_study(args.quick, args.sessions)
+    n = int(study.pop("handshakes"))
+    print(f"Study analysis, {n} handshakes (wall s)")
+    for key, value in study.items():
+        print(f"  {key:26} {value:8.2f}")
+    per = 1e3 * study["load + metrics"] / max(n, 1)
+    scaled = study["total"] * 825 / max(n, 1)
+    print(f"  {'per handshake (ms, wall)':26} {per:8.2f}")
+    print(f"  {'total scaled to 825':26} {scaled:8.2f}   target {STUDY_TARGET_S:.0f} s")
+    print(f"load average at end {os.getloadavg()[0]:.2f}" if hasattr(os, "getloadavg") else "")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

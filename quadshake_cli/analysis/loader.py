@@ -1,0 +1,211 @@
+"""A sessions folder → the two tidy DataFrames (handshakes, subjects) and the belief histories.
+
+Reads each ``<sessions>/<subject>/session.yaml`` (the summary the session runner rewrites atomically)
+and the handshake CSVs it lists; it never imports the study package, only its file format:
+
+- ``subject``, ``status`` (running / interrupted / complete), ``pilot``, ``simulated``,
+  ``metadata.group`` (female / male / undisclosed);
+- ``trials``: ``trial`` (T01…, OPT, V01…), ``phase``, ``answer`` ("A", "B", "equal", a rating for
+  OPT, or null), ``handshakes`` {slot: {amplitude_cm, frequency_hz, stiffness}}, ``optimized_slot``
+  (validation), ``recordings`` [{slot, csv, replay}];
+- ``beliefs``: one entry per update, physical-unit parameters in ``ideal_point`` or ``best``;
+- ``optimum.handshake``, ``rating``.
+
+A handshake replayed at the subject's request has several recordings; its row uses the last one (what
+the answer was given after) and counts the replays. A malformed summary skips its subject; an
+unreadable CSV leaves its row's metrics NaN. Either way one warning names the file.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from quadshake_cli.analysis import schema as s
+from quadshake_cli.analysis.batch import Job, analyse_files
+from quadshake_cli.analysis.handshake_metrics import METRIC_KEYS
+
+SESSION_FILE = "session.yaml"
+
+
+@dataclass
+class StudyData:
+    """handshakes / subjects: the tidy DataFrames (see schema); beliefs: subject → list of
+    {amplitude_cm, frequency_hz, stiffness} per update; left_out: subject → why it was not
+    analysed; warnings: one message per malformed file, naming it."""
+
+    handshakes: Any
+    subjects: Any
+    beliefs: dict[str, list[dict[str, float]]] = field(default_factory=dict)
+    left_out: dict[str, str] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+
+
+class MalformedSession(ValueError):
+    """A session.yaml that cannot be turned into rows."""
+
+
+def _trial_number(trial_id: str) -> int:
+    digits = re.findall(r"\d+", str(trial_id))
+    return int(digits[-1]) if digits else 1
+
+
+def _params(values: dict) -> dict[str, float]:
+    try:
+        return {p: float(values[p]) for p in s.PARAMETERS}
+    except (KeyError, TypeError, ValueError) as exc:
+        raise MalformedSession(f"handshake parameters {values!r} are incomplete ({exc})") from None
+
+
+def _category(phase: str, slot: str, optimized_slot: str | None) -> str:
+    if phase == "training":
+        return "learning"
+    if phase == "optimized":
+        return "optimized"
+    return "optimized" if slot == optimized_slot else "testing"
+
+
+def _chosen(phase: str, slot: str, answer) -> float | bool:
+    if phase == "optimized" or answer not in ("A", "B"):
+        return math.nan  # no choice applies, "equal", or not answered
+    return answer == slot
+
+
+def session_rows(summary: dict, folder: Path) -> tuple[list[dict], dict, list[dict[str, float]]]:
+    """(handshake rows with their CSV paths, the subject row, the belief history) of one summary."""
+    subject = str(summary["subject"])
+    group = (summary.get("metadata") or {}).get("group") or "undisclosed"
+    if group not in s.GROUPS:
+        raise MalformedSession(f"group {group!r} is not one of {', '.join(s.GROUPS)}")
+    rows = []
+    for trial in summary.get("trials") or []:
+        phase = trial["phase"]
+        if phase not in s.PHASES:
+            raise MalformedSession(f"trial {trial.get('trial')!r} has unknown phase {phase!r}")
+        last: dict[str, dict] = {}
+        replays: dict[str, int] = {}
+        for rec in trial.get("recordings") or []:
+            slot = rec["slot"]
+            replays[slot] = replays.get(slot, -1) + 1
+            if slot not in last or int(rec.get("replay", 0)) >= int(last[slot].get("replay", 0)):
+                last[slot] = rec
+        for slot, values in (trial.get("handshakes") or {}).items():
+            if slot not in last:
+                continue  # planned but never performed (an interrupted session)
+            params = _params(values)
+            rows.append(
+                {
+                    "subject": subject,
+                    "group": group,
+                    "phase": phase,
+                    "category": _category(phase, slot, trial.get("optimized_slot")),
+                    "trial": _trial_number(trial["trial"]),
+                    "trial_id": str(trial["trial"]),
+                    "slot": "A" if slot == "O" else slot,
+                    **params,
+                    "is_passive": params["amplitude_cm"] == 0.0 and params["frequency_hz"] == 0.0,
+                    "chosen": _chosen(phase, slot, trial.get("answer")),
+                    "replays": replays.get(slot, 0),
+                    "csv": str(folder / last[slot]["csv"]),
+                }
+            )
+    validation = [r for r in rows if r["phase"] == "validation" and r["category"] == "optimized"]
+    decided = [r for r in validation if isinstance(r["chosen"], bool)]
+    optimum = ((summary.get("optimum") or {}).get("handshake")) or {}
+    rating = summary.get("rating")
+    subject_row = {
+        "subject": subject,
+        "group": group,
+        **{s.OPTIMUM[p]: float(optimum[p]) if p in optimum else math.nan for p in s.PARAMETERS},
+        "rating": rating if rating in s.RATINGS else math.nan,
+        "validation_wins": sum(1 for r in decided if r["chosen"]),
+        "validation_pairs": len(decided),
+        "status": summary.get("status"),
+        "pilot": bool(summary.get("pilot")),
+        "simulated": bool(summary.get("simulated")),
+    }
+    beliefs = []
+    for b in summary.get("beliefs") or []:
+        point = b.get("ideal_point") or b.get("best") or {}
+        if all(p in point for p in s.PARAMETERS):
+            beliefs.append({p: float(point[p]) for p in s.PARAMETERS})
+    return rows, subject_row, beliefs
+
+
+def _read_summary(path: Path) -> dict:
+    import yaml
+
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise MalformedSession(f"cannot read it ({type(exc).__name__})") from None
+    if not isinstance(data, dict) or "subject" not in data:
+        raise MalformedSession("it is not a session summary")
+    return data
+
+
+def load_sessions(
+    sessions_dir: Path,
+    *,
+    include_pilot: bool = False,
+    include_incomplete: bool = False,
+    subjects: list[str] | None = None,
+    workers: int | None = None,
+) -> StudyData:
+    """Every session under sessions_dir with the metrics of every handshake it recorded.
+
+    By default only complete, non-pilot, non-simulated sessions are analysed; the others are listed
+    in ``left_out``. subjects: only these IDs. workers: processes for the metrics (None: one per CPU).
+    """
+    import pandas as pd
+
+    root = Path(sessions_dir)
+    rows: list[dict] = []
+    subject_rows: list[dict] = []
+    data = StudyData(handshakes=None, subjects=None)
+    wanted = set(subjects) if subjects else None
+    for path in sorted(root.glob(f"*/{SESSION_FILE}")):
+        sid = path.parent.name
+        if wanted is not None and sid not in wanted:
+            continue
+        try:
+            summary = _read_summary(path)
+            if summary.get("status") != "complete" and not include_incomplete:
+                data.left_out[sid] = f"status {summary.get('status')!r}"
+                continue
+            if (summary.get("pilot") or summary.get("simulated")) and not include_pilot:
+                data.left_out[sid] = "pilot / simulated"
+                continue
+            hs, subject_row, beliefs = session_rows(summary, path.parent)
+        except (MalformedSession, KeyError, TypeError, ValueError) as exc:
+            data.warnings.append(f"{path}: skipped, malformed session summary ({exc})")
+            continue
+        rows.extend(hs)
+        subject_rows.append(subject_row)
+        data.beliefs[str(summary["subject"])] = beliefs
+    outcomes = analyse_files(
+        [Job(Path(r["csv"]), bool(r["is_passive"])) for r in rows], workers=workers
+    )
+    for row, outcome in zip(rows, outcomes, strict=True):
+        if outcome.metrics is None:
+            data.warnings.append(f"{outcome.error}; its metrics are left empty")
+            row.update({k: math.nan for k in METRIC_KEYS})
+        else:
+            row.update(outcome.metrics)
+    columns = [*s.HANDSHAKE_COLUMNS, "trial_id", "replays", "csv", *METRIC_KEYS]
+    data.handshakes = pd.DataFrame(rows, columns=columns)
+    data.subjects = pd.DataFrame(
+        subject_rows,
+        columns=[
+            *s.SUBJECT_COLUMNS,
+            "validation_wins",
+            "validation_pairs",
+            "status",
+            "pilot",
+            "simulated",
+        ],
+    )
+    return data
