@@ -159,7 +159,7 @@ def start(
     make_robot = robot_factory(p, _backend_options(backend, gui, robot_ip, robot_port, hand, seed))
     metadata = _metadata(env, group, age, operator, consent, no_input, virtual_subject is not None)
     if virtual_subject is not None:
-        metadata["virtual_subject_seed"] = virtual_subject
+        metadata["virtual_subject"] = responder.describe()
     runner = SessionRunner(records, make_robot, responder)
     runner.start(
         p, seed=seed, backend=backend, metadata=metadata, simulated=backend == "sim", pilot=pilot

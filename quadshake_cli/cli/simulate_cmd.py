@@ -1,7 +1,149 @@
-"""`quadshake simulate`: in-silico studies with virtual subjects."""
+"""`quadshake simulate`: in-silico studies with virtual subjects, and protocol comparisons."""
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import typer
 
-app = typer.Typer(help="Whole simulated studies with virtual subjects.", no_args_is_help=True)
+from quadshake_cli.cli.environment import Environment, env_of
+
+app = typer.Typer(
+    help="Whole simulated studies with virtual subjects (`simulate --subjects N`), and "
+    "`simulate compare P1.yaml P2.yaml ...`.",
+    invoke_without_command=True,
+)
+
+COHORT = typer.Option("default", "--cohort", help="Cohort name (cohorts/) or YAML file.")
+WORKERS = typer.Option(None, "--workers", help="Local worker processes (default: CPU count).")
+SEED = typer.Option(0, "--seed", help="Seed of the cohort draw (same seed, same subjects).")
+SCHEDULER = typer.Option(
+    None, "--scheduler", help="Run on a Dask cluster at tcp://HOST:PORT (quadshake[cluster])."
+)
+
+
+def _workers(workers: int | None) -> int:
+    return max(1, workers if workers is not None else (os.cpu_count() or 1))
+
+
+def run_study(
+    env: Environment,
+    protocol,
+    cohort,
+    subjects: int,
+    out: Path,
+    workers: int,
+    seed: int,
+    scheduler: str | None,
+    label: str = "",
+):
+    """Run `subjects` virtual subjects into out/sessions with a progress bar; return outcomes."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeRemainingColumn,
+    )
+
+    from quadshake_cli.study.simulate import make_tasks, run_tasks
+
+    sessions = out / "sessions"
+    sessions.mkdir(parents=True, exist_ok=True)
+    existing = [p.name for p in sessions.iterdir()]
+    if existing:
+        from quadshake_cli.study.errors import SessionExists
+
+        raise SessionExists(
+            f"{sessions} already holds sessions ({existing[0]}, …); choose a new --out"
+        )
+    tasks = make_tasks(protocol, cohort, subjects, seed, sessions)
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=env.err(), transient=False) as progress:
+        bar = progress.add_task(label or f"{protocol.name}: subjects", total=len(tasks))
+
+        def done(outcome) -> None:
+            progress.advance(bar)
+            if not outcome.ok:
+                env.message(f"subject {outcome.subject} failed twice: {outcome.error}")
+
+        outcomes = run_tasks(tasks, workers, scheduler, on_done=done)
+    return outcomes
+
+
+@app.callback()
+def simulate(
+    ctx: typer.Context,
+    subjects: int = typer.Option(5, "--subjects", min=1, help="How many virtual subjects."),
+    cohort: str = COHORT,
+    protocol: str = typer.Option("chappuis2024", "--protocol", help="Protocol name or YAML file."),
+    out: Path = typer.Option(
+        Path("simulated"), "--out", help="Sessions go to OUT/sessions, the report to OUT/report."
+    ),
+    workers: int = WORKERS,
+    seed: int = SEED,
+    scheduler: str = SCHEDULER,
+) -> None:
+    """Run a whole simulated study through the session runner, then analyse it."""
+    if ctx.invoked_subcommand is not None:
+        return
+    from quadshake_cli.cli.analyze_cmd import analyze_folder
+    from quadshake_cli.study.cohort import load_cohort
+    from quadshake_cli.study.protocol import load_protocol
+
+    env = env_of(ctx)
+    p, c = load_protocol(protocol), load_cohort(cohort)
+    outcomes = run_study(env, p, c, subjects, out, _workers(workers), seed, scheduler)
+    ok = sum(o.ok for o in outcomes)
+    env.message(f"{ok} of {len(outcomes)} subjects complete; records in {out / 'sessions'}")
+    analyze_folder(env, out / "sessions", out / "report", include_pilot=True)
+    failed = [o.subject for o in outcomes if not o.ok]
+    if failed:
+        from quadshake_cli.study.errors import StudyError
+
+        raise StudyError(f"{len(failed)} subject(s) failed after a retry: {', '.join(failed)}")
+
+
+@app.command()
+def compare(
+    ctx: typer.Context,
+    protocols: list[str] = typer.Argument(..., help="Two or more protocols (names or YAML files)."),
+    subjects: int = typer.Option(200, "--subjects", min=2, help="Virtual subjects per protocol."),
+    cohort: str = COHORT,
+    out: Path = typer.Option(Path("comparison"), "--out", help="Where each protocol's study goes."),
+    workers: int = WORKERS,
+    seed: int = SEED,
+    scheduler: str = SCHEDULER,
+) -> None:
+    """Run the same virtual subjects under each protocol and rank the protocols, with intervals."""
+    from quadshake_cli.cli.render import comparison_table
+    from quadshake_cli.study.cohort import load_cohort
+    from quadshake_cli.study.compare import summarize
+    from quadshake_cli.study.errors import StudyError
+    from quadshake_cli.study.protocol import load_protocol
+    from quadshake_cli.study.simulate import study_figures
+
+    if len(protocols) < 2:
+        raise StudyError("compare needs at least two protocols")
+    env = env_of(ctx)
+    loaded = [load_protocol(p) for p in protocols]  # all validated before anything runs
+    c = load_cohort(cohort)
+    results = []
+    for n, p in enumerate(loaded):
+        folder = out / f"{n + 1}-{p.name}"
+        outcomes = run_study(
+            env, p, c, subjects, folder, _workers(workers), seed, scheduler, label=f"{p.name}"
+        )
+        results.append(summarize(p.name, study_figures(outcomes)["subjects"], seed))
+    table, markdown = comparison_table(results)
+    env.out().print(table)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "comparison.md").write_text(markdown)
+    env.message(f"comparison written to {out / 'comparison.md'}")

@@ -131,6 +131,36 @@ class VirtualSubject:
         self._hand_rng = np.random.default_rng([seed, 0x4A1D])
         self.ranges = ranges
 
+    @classmethod
+    def from_description(cls, seed: int, description: dict, ranges: ParameterRanges):
+        """A subject drawn from a cohort (see study.cohort.Cohort.draw)."""
+        from dataclasses import replace
+
+        from quadshake_cli.hal.sim.hand import HandParams
+        from quadshake_cli.learning import SimulatedUser
+
+        user = SimulatedUser(
+            np.asarray(description["ideal_point"], dtype=float),
+            np.asarray(description["weights"], dtype=float),
+            beta=float(description["beta"]),
+            lapse_rate=float(description["lapse_rate"]),
+            ranges=ranges,
+        )
+        base = HandParams.sample(np.random.default_rng([seed, 0x4A1D]))
+        hand = replace(base, **description["hand"])
+        return cls(seed, ranges, user=user, hand=hand)
+
+    def describe(self) -> dict:
+        """The hidden truth, recorded with simulated sessions (regret needs it)."""
+        return {
+            "seed": self.seed,
+            "ideal_point": [float(x) for x in self.user.ideal_point],
+            "weights": [float(x) for x in self.user.weights],
+            "beta": float(self.user.beta),
+            "lapse_rate": float(self.user.lapse_rate),
+            "hand": self.hand.as_dict(),
+        }
+
     @property
     def hand(self):
         """The person's hand for the simulator (hal.sim.hand.HandParams), matching their taste."""

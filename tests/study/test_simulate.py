@@ -1,0 +1,126 @@
+"""In-silico studies: virtual subjects through the same session runner on the simulator."""
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+import yaml
+
+from quadshake_cli.study.cohort import load_cohort
+from quadshake_cli.study.protocol import load_protocol
+from quadshake_cli.study.simulate import make_tasks, run_tasks, study_figures
+
+TINY = Path(__file__).resolve().parents[1] / "data" / "tiny.yaml"
+
+
+@pytest.fixture(scope="module")
+def protocol():
+    return load_protocol(TINY)
+
+
+def answers_of(folder: Path) -> list:
+    s = yaml.safe_load((folder / "session.yaml").read_text())
+    return [(t["trial"], t["answer"], t["handshakes"]) for t in s["trials"]]
+
+
+def test_the_same_seed_draws_the_same_subjects(protocol, tmp_path):
+    cohort = load_cohort("default")
+    a = make_tasks(protocol, cohort, 4, seed=3, sessions_dir=tmp_path)
+    b = make_tasks(protocol, cohort, 4, seed=3, sessions_dir=tmp_path)
+    c = make_tasks(protocol, cohort, 4, seed=4, sessions_dir=tmp_path)
+    assert a == b and a != c
+    assert [t.subject for t in a] == ["sim001", "sim002", "sim003", "sim004"]
+    assert len({t.seed for t in a}) == 4
+
+
+@pytest.mark.slow
+def test_a_three_subject_study_with_one_failing_subject(protocol, tmp_path):
+    cohort = load_cohort("default")
+    tasks = make_tasks(protocol, cohort, 3, seed=1, sessions_dir=tmp_path)
+    broken = dict(tasks[1].description, hand={**tasks[1].description["hand"], "fingers": 5})
+    tasks[1] = dataclasses.replace(tasks[1], description=broken)
+    seen = []
+    outcomes = run_tasks(tasks, workers=2, on_done=seen.append)
+    assert [o.subject for o in outcomes] == ["sim001", "sim002", "sim003"]
+    assert [o.ok for o in outcomes] == [True, False, True]
+    assert outcomes[1].attempts == 2 and "fingers" in outcomes[1].error
+    assert len(seen) == 3
+    for good in ("sim001", "sim003"):
+        s = yaml.safe_load((tmp_path / good / "session.yaml").read_text())
+        assert s["status"] == "complete" and s["simulated"] and s["pilot"]
+        assert s["answers"] == {"training": 2, "optimized": 1, "validation": 1}
+        assert len(list((tmp_path / good / "handshakes").glob("*.csv"))) == 2 * 2 + 1 + 2
+        assert "ideal_point" in s["metadata"]["virtual_subject"]
+    figures = study_figures(outcomes)["subjects"]
+    assert [r["subject"] for r in figures] == ["sim001", "sim003"]
+    assert all(r["regret"] >= 0 and r["distance"] >= 0 for r in figures)
+    # The same seed gives the same records: rerun subject 1 alone elsewhere.
+    again = tmp_path / "again"
+    again.mkdir()
+    rerun = run_tasks([dataclasses.replace(tasks[0], sessions_dir=str(again))], workers=1)
+    assert rerun[0].ok
+    assert answers_of(again / "sim001") == answers_of(tmp_path / "sim001")
+    first = sorted((tmp_path / "sim001" / "handshakes").glob("*.csv"))
+    second = sorted((again / "sim001" / "handshakes").glob("*.csv"))
+    assert [p.read_bytes() for p in first] == [p.read_bytes() for p in second]
+
+
+def test_a_study_on_a_dask_local_cluster(protocol, tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    cohort = load_cohort("default")
+    tasks = make_tasks(protocol, cohort, 2, seed=2, sessions_dir=tmp_path)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True) as cluster:
+        outcomes = run_tasks(tasks, workers=2, scheduler=cluster.scheduler_address)
+    assert [o.ok for o in outcomes] == [True, True]
+
+
+def test_compare_ranks_protocols_with_intervals():
+    from quadshake_cli.study.compare import summarize
+
+    good = [
+        {
+            "regret": 0.01 * i,
+            "distance": 0.1,
+            "validation_wins": 5,
+            "validation_pairs": 6,
+            "rating": "happy",
+        }
+        for i in range(20)
+    ]
+    bad = [
+        {
+            "regret": 0.5 + 0.01 * i,
+            "distance": 0.4,
+            "validation_wins": 2,
+            "validation_pairs": 6,
+            "rating": "neutral",
+        }
+        for i in range(20)
+    ]
+    g, b = summarize("good", good, 0), summarize("bad", bad, 0)
+    assert g.regret.mean == pytest.approx(0.095) and g.regret.low <= 0.095 <= g.regret.high
+    assert g.regret.high < b.regret.low  # separated intervals
+    assert g.win_rate.mean == pytest.approx(5 / 6) and b.satisfaction["neutral"].mean == 1.0
+    from quadshake_cli.cli.render import comparison_table
+
+    _, markdown = comparison_table([b, g])
+    lines = markdown.splitlines()
+    assert lines[2].startswith("| 1 | good") and lines[3].startswith("| 2 | bad")
+
+
+def test_cohort_errors_name_the_key(tmp_path):
+    from quadshake_cli.study.cohort import CohortError
+
+    data = yaml.safe_load((Path(load_cohort("default").source)).read_text())
+    data["groups"]["female"] = 0.9
+    bad = tmp_path / "c.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    with pytest.raises(
+        CohortError, match="groups: found shares summing to 1.46, expected a sum of 1"
+    ):
+        load_cohort(bad)
+    data = yaml.safe_load((Path(load_cohort("default").source)).read_text())
+    data["hand"]["mass_kg"] = {"dist": "uniform", "low": 2.0, "high": 1.0}
+    bad.write_text(yaml.safe_dump(data))
+    with pytest.raises(CohortError, match="hand.mass_kg.low"):
+        load_cohort(bad)
