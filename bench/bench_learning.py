@@ -324,12 +324,13 @@ def main(argv: list[str] | None = None) -> int:
     AnswerArrays.build([], 3, "ignore")  # warm the imports before timing
     started = time.perf_counter()
     parts = []
-    for part in (
-        bench_speed(sizes["ours"], sizes["ref"]),
-        bench_accuracy(sizes["acc"]),
-        bench_wrong_beta(sizes["beta"]),
-        in_silico(sizes["silico"]),
+    for run in (
+        lambda: bench_speed(sizes["ours"], sizes["ref"]),
+        lambda: bench_accuracy(sizes["acc"]),
+        lambda: bench_wrong_beta(sizes["beta"]),
+        lambda: in_silico(sizes["silico"]),
     ):
+        part = run()
         print(part, flush=True)
         parts.append(part)
     footer = f"({'quick' if args.quick else 'full'} run, {time.perf_counter() - started:.0f} s)"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any, Self
 
 import numpy as np
 
@@ -154,8 +155,12 @@ class SampleBelief:
 
     @classmethod
     def from_answers(
-        cls, answers: Sequence[Answer], rng: np.random.Generator, dim: int | None = None, **kwargs
-    ):
+        cls,
+        answers: Sequence[Answer],
+        rng: np.random.Generator,
+        dim: int | None = None,
+        **kwargs: Any,
+    ) -> Self:
         """A new belief given these answers in order (e.g. after an undo). With a Generator in the
         same state as the original belief's at its creation, the result equals the original's
         state after the same answers exactly."""

@@ -34,9 +34,10 @@ class IdealPointBelief(SampleBelief):
 
     def _propose(self, theta: np.ndarray, step: np.ndarray) -> np.ndarray:
         d = self.dim
-        ideal = reflect_unit_interval(theta[:, :d] + step[:, :d])
-        u = sphere_step(theta[:, d:], step[:, d:])
-        return np.hstack([ideal, u])
+        out = np.empty_like(theta)
+        out[:, :d] = reflect_unit_interval(theta[:, :d] + step[:, :d])
+        out[:, d:] = sphere_step(theta[:, d:], step[:, d:])
+        return out
 
     def _reward_difference(self, theta: np.ndarray, arrays: AnswerArrays) -> np.ndarray:
         d = self.dim

@@ -23,7 +23,9 @@ def sphere_step(x: np.ndarray, step: np.ndarray) -> np.ndarray:
 
 def reflect_unit_interval(x: np.ndarray) -> np.ndarray:
     """Fold values into [0, 1] by reflection at the ends (keeps a random walk symmetric)."""
-    y = np.mod(x, 2.0)
+    y = np.abs(x)
+    if y.max(initial=0.0) > 2.0:  # far outside: fold the period first (rare with small steps)
+        y = np.mod(y, 2.0)
     return np.where(y > 1.0, 2.0 - y, y)
 
 

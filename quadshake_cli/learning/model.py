@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -12,15 +13,22 @@ from quadshake_cli.learning.linear import LinearBelief
 from quadshake_cli.learning.settings import LearnerSettings
 from quadshake_cli.learning.user_model import Answer
 
-BELIEFS: dict[str, type[SampleBelief]] = {"linear": LinearBelief, "ideal_point": IdealPointBelief}
+
+def belief_class(model: str) -> type[SampleBelief]:
+    """The belief class of a learner.model value ('linear' or 'ideal_point')."""
+    if model == "linear":
+        return LinearBelief
+    if model == "ideal_point":
+        return IdealPointBelief
+    raise ValueError(f"learner.model = {model!r}, expected 'linear' or 'ideal_point'")
 
 
 def make_belief(
-    settings: LearnerSettings, rng: np.random.Generator, dim: int = 3, **options
+    settings: LearnerSettings, rng: np.random.Generator, dim: int = 3, **options: Any
 ) -> SampleBelief:
     """An empty belief of settings.model with the settings' sampler values; options (sampler,
     adaptive) go to the constructor."""
-    return BELIEFS[settings.model](
+    return belief_class(settings.model)(
         dim,
         rng,
         samples=settings.samples,
@@ -38,7 +46,7 @@ def fit_belief(
     answers: Sequence[Answer],
     rng: np.random.Generator,
     dim: int = 3,
-    **options,
+    **options: Any,
 ) -> SampleBelief:
     """The belief after these answers, in order — for undo (same seed → same belief as live) and for
     refitting a finished session under another model."""
