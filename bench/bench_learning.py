@@ -125,7 +125,7 @@ def bench_speed(n_ours: int, n_ref: int) -> str:
                 f"{ms(w, 95):.2f}",
                 f"{ms(c, 50):.2f}",
                 f"{ms(c, 95):.2f}",
-                f"{ms(w, 95) / base_wall:.0f}× / {ms(c, 95) / base_cpu:.0f}×",
+                f"{ms(w, 95) / base_wall:.1f}× / {ms(c, 95) / base_cpu:.1f}×",
             ]
         )
     return table(
@@ -276,7 +276,7 @@ def in_silico(n: int) -> str:
                         f"{ms(updates, 95):.2f}",
                     ]
                 )
-    oracle, random_pick = [], []
+    oracle, random_pick, passive_choice = [], [], []
     for s in range(n):
         rng = np.random.default_rng(10_000 + s)
         user = SimulatedUser.sample(
@@ -285,9 +285,14 @@ def in_silico(n: int) -> str:
         cands = paper_candidates(rng, RANGES)
         oracle.append(validation_win_rate(user, user.best_parameters()))
         random_pick.append(user.regret(cands[rng.integers(len(cands))]))
+        passive_choice += [
+            user.probability_a(cands[p], cands[a]) for p in (12, 13, 14) for a in range(12)
+        ]
     note = (
         f"\nFor scale: the true optimum wins {100 * np.mean(oracle):.1f} % of the validation pairs; "
-        f"a random candidate has regret {np.mean(random_pick):.4f}.\n"
+        f"a random candidate has regret {np.mean(random_pick):.4f}; these subjects choose the passive "
+        f"handshake in {100 * np.mean(passive_choice):.0f} % of active-vs-passive pairs "
+        "(the paper's: 58 %).\n"
     )
     return (
         table(
