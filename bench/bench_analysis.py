@@ -54,6 +54,28 @@ def bench_dtw(quick: bool) -> list[tuple[str, float, float, float]]:
     return rows
 
 
+def _cpu_per_handshake(root: Path, sample: int = 40) -> dict[str, float]:
+    """CPU ms per handshake (read + metrics, one process): a figure the machine's load distorts
+    less than wall time. Split into the DTW part and the rest."""
+    from quadshake_cli.analysis.handshake_metrics import read_recording, recording_metrics
+
+    files = sorted(root.glob("*/handshakes/*.csv"))[:sample]
+    if not files:
+        return {}
+    recording_metrics(files[0])  # imports and caches out of the measurement
+    t0 = time.process_time()
+    for f in files:
+        recording_metrics(f)
+    total = 1e3 * (time.process_time() - t0) / len(files)
+    t0 = time.process_time()
+    for f in files:
+        frame = read_recording(f)
+        win = (frame["state"] == "shaking").to_numpy()
+        D.dtw_with_length(frame["z_d_m"].to_numpy()[win], frame["z_m"].to_numpy()[win])
+    with_read = 1e3 * (time.process_time() - t0) / len(files)
+    return {"cpu ms / handshake": total, "  of which read + DTW": with_read}
+
+
 def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
     from quadshake_cli.analysis import figures
     from quadshake_cli.analysis.correlation import correlation_matrix
@@ -71,6 +93,7 @@ def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
         else:
             root = sessions
         report = Path(tmp) / "report"
+        out.update(_cpu_per_handshake(root))
         t_start = time.perf_counter()
         data = load_sessions(root, include_pilot=True)
         t_metrics = time.perf_counter()
@@ -121,6 +144,12 @@ def main(argv: list[str] | None = None) -> int:
     scaled = study["total"] * 825 / max(n, 1)
     print(f"  {'per handshake (ms, wall)':26} {per:8.2f}")
     print(f"  {'total scaled to 825':26} {scaled:8.2f}   target {STUDY_TARGET_S:.0f} s")
+    if "cpu ms / handshake" in study:
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+        idle = 825 * study["cpu ms / handshake"] / 1e3 / cores + study["tables"] + study["figures"]
+        print(
+            f"  {'825 on idle cores (est.)':26} {idle:8.2f}   = 825 × cpu / {cores} + tables + figures"
+        )
     print(f"load average at end {os.getloadavg()[0]:.2f}" if hasattr(os, "getloadavg") else "")
     return 0
 

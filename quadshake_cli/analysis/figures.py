@@ -10,7 +10,7 @@ import numpy as np
 
 from quadshake_cli.analysis import schema as s
 
-DPI = 150
+DPI = 120
 
 
 def _pyplot():
@@ -25,7 +25,7 @@ def _pyplot():
 def _save(fig, path: Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": 1})
     _pyplot().close(fig)
     return path
 
@@ -49,6 +49,7 @@ def belief_evolution(
     arrays = {sid: _belief_array(trials) for sid, trials in beliefs.items() if len(trials)}
     if arrays:  # one figure redrawn per subject: creating a figure costs more than drawing it
         fig, axes = plt.subplots(3, 1, figsize=(5, 6), sharex=True)
+        fig.subplots_adjust(left=0.17, right=0.97, top=0.94, bottom=0.08, hspace=0.12)
         lines = [ax.plot([], [], marker="o")[0] for ax in axes]
         for ax, param in zip(axes, s.PARAMETERS, strict=True):
             ax.set_ylabel(s.PARAMETER_LABELS[param])
@@ -61,10 +62,10 @@ def belief_evolution(
             axes[0].set_title(f"Belief evolution — subject {sid}")
             path = out_dir / f"{prefix}_{sid}.png"
             path.parent.mkdir(parents=True, exist_ok=True)
-            fig.savefig(path, dpi=100)
+            fig.savefig(path, dpi=80, pil_kwargs={"compress_level": 1})
             paths.append(path)
         plt.close(fig)
-    fig, axes = plt.subplots(3, 1, figsize=(6, 7), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(6, 7), sharex=True, layout="constrained")
     for sid, arr in arrays.items():
         for i in range(3):
             axes[i].plot(np.arange(arr.shape[0]), arr[:, i], marker=".", label=sid)
@@ -86,7 +87,7 @@ def sample_handshake(frame, path: Path, title: str = "", fs: float = 1000.0) -> 
     shaking = (frame["state"] == "shaking").to_numpy()
     t0 = t[np.argmax(shaking)] if shaking.any() else t[0]
     t = t - t0
-    fig, (ax_z, ax_t) = plt.subplots(1, 2, figsize=(10, 3.5))
+    fig, (ax_z, ax_t) = plt.subplots(1, 2, figsize=(10, 3.5), layout="constrained")
     ax_z.plot(t, 100 * frame["z_d_m"].to_numpy(float), label="intended")
     ax_z.plot(t, 100 * frame["z_m"].to_numpy(float), label="actual")
     hand = frame["hand_z_m"].to_numpy(float)
@@ -116,7 +117,7 @@ def correlation_heatmap(corr, path: Path, labels: Mapping[str, str] | None = Non
     names = [(labels or {}).get(c, c) for c in corr.columns]
     values = corr.to_numpy(dtype=float)
     size = 1.0 + 0.6 * len(names)
-    fig, ax = plt.subplots(figsize=(size + 1.5, size))
+    fig, ax = plt.subplots(figsize=(size + 1.5, size), layout="constrained")
     image = ax.imshow(values, vmin=-1, vmax=1, cmap="RdBu_r")
     ax.set_xticks(range(len(names)), names, rotation=45, ha="right")
     ax.set_yticks(range(len(names)), names)
@@ -137,7 +138,7 @@ def satisfaction_bars(subjects, path: Path) -> Path:
     groups = list(counts)
     x = np.arange(len(s.RATINGS))
     width = 0.8 / len(groups)
-    fig, ax = plt.subplots(figsize=(6, 3.5))
+    fig, ax = plt.subplots(figsize=(6, 3.5), layout="constrained")
     for i, g in enumerate(groups):
         ax.bar(x + i * width, [counts[g][r] for r in s.RATINGS], width, label=g.capitalize())
     ax.set_xticks(x + 0.4 - width / 2, [r.capitalize() for r in s.RATINGS])
@@ -151,7 +152,9 @@ def metric_distributions(handshakes, path: Path, metrics: Mapping[str, str] | No
     """Box plots of each metric per handshake category (NaN values left out)."""
     plt = _pyplot()
     metrics = dict(s.METRICS if metrics is None else metrics)
-    fig, axes = plt.subplots(1, len(metrics), figsize=(3.2 * len(metrics), 3.5), squeeze=False)
+    fig, axes = plt.subplots(
+        1, len(metrics), figsize=(3.2 * len(metrics), 3.5), squeeze=False, layout="constrained"
+    )
     for ax, (metric, label) in zip(axes[0], metrics.items(), strict=True):
         data = []
         for c in s.CATEGORIES:
@@ -164,5 +167,4 @@ def metric_distributions(handshakes, path: Path, metrics: Mapping[str, str] | No
             rotation=20,
         )
         ax.set_title(label, fontsize="medium")
-    fig.tight_layout()
     return _save(fig, path)
