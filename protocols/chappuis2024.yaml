@@ -56,3 +56,5 @@ learner:
   proposal_std: 0.05         # 1, Gaussian random-walk step on the unit sphere
   equal_answers: ignore      # ignore | weak, how "about equal" answers enter the belief
   optimum: candidates        # candidates (the paper) | continuous (ideal-point model only)
+  sampler: resample_move     # resample_move (100 short chains, 2000 MH steps/update, closer to the
+                             #   exact posterior) | single_chain (APReL's chain, bit-identical to it)

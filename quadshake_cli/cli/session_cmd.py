@@ -187,8 +187,8 @@ def resume(
 
     env = env_of(ctx)
     records = SessionRecords(sessions_dir, subject).require()
-    runner = SessionRunner(records, lambda: None, None)  # type: ignore[arg-type]
-    runner.resume(backend)
+    runner = SessionRunner(records)
+    runner.resume(backend)  # reads the protocol snapshot the responder and robot are built from
     p = runner.protocol
     responder = _responder(env, virtual_subject, no_input, p)
     hand = getattr(responder, "hand", None) if backend == "sim" else None

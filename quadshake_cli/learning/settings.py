@@ -8,6 +8,7 @@ MODELS = ("linear", "ideal_point")
 EQUAL_ANSWERS = ("ignore", "weak")
 OPTIMA = ("candidates", "continuous")
 QUERIES = ("random", "information_gain")
+SAMPLERS = ("resample_move", "single_chain")
 
 
 def _canonical(value: object) -> object:
@@ -28,6 +29,8 @@ class LearnerSettings:
     equal_answers: "ignore" (recorded, not used) or "weak" (a weak comparison, see user_model).
     optimum: "candidates" (the paper) or "continuous" (ideal-point model only).
     query: "random" (the paper) or "information_gain" (from the protocol's `training.query`).
+    sampler: "resample_move" (many short chains as one array; fast and closer to the exact
+    posterior) or "single_chain" (APReL's one long chain per update, bit-identical to the reference).
     """
 
     model: str = "linear"
@@ -39,6 +42,7 @@ class LearnerSettings:
     equal_answers: str = "ignore"
     optimum: str = "candidates"
     query: str = "random"
+    sampler: str = "resample_move"
 
     def __post_init__(self) -> None:
         for name, allowed in (
@@ -46,6 +50,7 @@ class LearnerSettings:
             ("equal_answers", EQUAL_ANSWERS),
             ("optimum", OPTIMA),
             ("query", QUERIES),
+            ("sampler", SAMPLERS),
         ):
             value = _canonical(getattr(self, name))
             if value not in allowed:

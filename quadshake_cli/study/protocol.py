@@ -314,6 +314,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         "proposal_std": le.number("proposal_std", 0.05, positive=True, high=10),
         "equal_answers": le.choice("equal_answers", ("ignore", "weak"), "ignore"),
         "optimum": le.choice("optimum", ("candidates", "continuous"), "candidates"),
+        "sampler": le.choice("sampler", ("resample_move", "single_chain"), "resample_move"),
     }
     if learner["optimum"] == "continuous" and learner["model"] != "ideal_point":
         raise le.fail(

@@ -76,15 +76,16 @@ RobotFactory = Callable[[], Robot]
 class SessionRunner:
     """Runs (or continues) one subject's session.
 
-    records: the subject's folder; protocol: used for a new session (a resumed one uses its snapshot);
-    make_robot: builds the backend's Robot; responder: who answers; view: the screen.
+    records: the subject's folder; make_robot: builds the backend's Robot; responder: who answers;
+    view: the screen. make_robot and responder may be given after `resume()` (which reads the
+    protocol snapshot they may depend on), but before `run()`.
     """
 
     def __init__(
         self,
         records: SessionRecords,
-        make_robot: RobotFactory,
-        responder: Responder,
+        make_robot: RobotFactory | None = None,
+        responder: Responder | None = None,
         view: SessionView | None = None,
     ) -> None:
         self.records = records
@@ -117,9 +118,9 @@ class SessionRunner:
                 "subject": self.records.subject,
                 "seed": seed,
                 "backend": backend,
-                "pilot": bool(self.responder.pilot or pilot),
+                "pilot": bool(getattr(self.responder, "pilot", False) or pilot),
                 "simulated": simulated,
-                "responder": type(self.responder).__name__,
+                "responder": type(self.responder).__name__ if self.responder else "none",
                 "tool_version": __version__,
                 "metadata": metadata,
                 "protocol_sha256": protocol.sha256,
@@ -167,8 +168,10 @@ class SessionRunner:
         self.records.write_summary(self.session.summary())
 
     def _event(self, event: dict[str, Any]) -> None:
-        self.records.append({**event, "t": now()})
-        self.session = Session.from_events(self.records.events())
+        """Record an event (fsync'd), apply it, and rewrite the summary."""
+        event = {**event, "t": now()}
+        self.records.append(event)
+        self.session.apply(event)
         self.records.write_summary(self.session.summary())
 
     def _show(self, **changes: Any) -> None:
@@ -181,7 +184,8 @@ class SessionRunner:
     def run(self) -> Session:
         """All three phases; on q / Ctrl-C / a robot fault the robot is made safe and the session
         is saved as interrupted (InterruptedSession or the fault is raised)."""
-        assert self.session is not None
+        if self.session is None or self.make_robot is None or self.responder is None:
+            raise RuntimeError("start() or resume(), a robot factory and a responder come first")
         robot = self.make_robot()
         try:
             with robot:

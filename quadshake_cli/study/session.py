@@ -82,33 +82,37 @@ class Session:
             raise ValueError("the first event is not 'started'")
         session = cls(started=events[0])
         for event in events[1:]:
-            kind = event["type"]
-            if kind == "planned":
-                session.trials[event["trial"]] = Trial(
-                    id=event["trial"],
-                    phase=event["phase"],
-                    handshakes={s: handshake_from(v) for s, v in event["handshakes"].items()},
-                    plan=event,
-                )
-            elif kind == "performed":
-                session.trials[event["trial"]].performances.append(event)
-            elif kind == "answered":
-                session.trials[event["trial"]].answer = event["answer"]
-            elif kind == "undone":
-                session.trials[event["trial"]].answer = None
-            elif kind == "belief":
-                session.beliefs.append(event)
-            elif kind == "optimum":
-                session.optimum = event
-            elif kind == "interrupted":
-                session.status = "interrupted"
-                session.interruptions.append(event)
-            elif kind == "resumed":
-                session.status = "running"
-                session.resumes.append(event)
-            elif kind == "completed":
-                session.status = "complete"
+            session.apply(event)
         return session
+
+    def apply(self, event: dict[str, Any]) -> None:
+        """Take one more event into account (the same as rebuilding from all of them)."""
+        kind = event["type"]
+        if kind == "planned":
+            self.trials[event["trial"]] = Trial(
+                id=event["trial"],
+                phase=event["phase"],
+                handshakes={s: handshake_from(v) for s, v in event["handshakes"].items()},
+                plan=event,
+            )
+        elif kind == "performed":
+            self.trials[event["trial"]].performances.append(event)
+        elif kind == "answered":
+            self.trials[event["trial"]].answer = event["answer"]
+        elif kind == "undone":
+            self.trials[event["trial"]].answer = None
+        elif kind == "belief":
+            self.beliefs.append(event)
+        elif kind == "optimum":
+            self.optimum = event
+        elif kind == "interrupted":
+            self.status = "interrupted"
+            self.interruptions.append(event)
+        elif kind == "resumed":
+            self.status = "running"
+            self.resumes.append(event)
+        elif kind == "completed":
+            self.status = "complete"
 
     def summary(self) -> dict[str, Any]:
         """The session.yaml content: everything the analysis needs, in reading order."""
