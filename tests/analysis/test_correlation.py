@@ -2,7 +2,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from analysis_study import SUBJECTS
 
 from quadshake_cli.analysis.correlation import (
     correlation_matrix,
@@ -19,11 +18,11 @@ def test_features_are_per_subject_means_of_optimized_handshakes(study):
     assert feats.loc["04", "satisfaction"] == 0.0 and feats.loc["01", "satisfaction"] == 2.0
 
 
-def test_pearson_matches_numpy(study):
+def test_pearson_matches_numpy(study, spec):
     handshakes, subjects = study
     corr = correlation_matrix(handshakes, subjects)
-    a = [v[1] for v in SUBJECTS.values()]
-    k = [v[3] for v in SUBJECTS.values()]
+    a = [v[1] for v in spec.SUBJECTS.values()]
+    k = [v[3] for v in spec.SUBJECTS.values()]
     assert corr.loc["optimum_amplitude_cm", "optimum_stiffness"] == pytest.approx(
         np.corrcoef(a, k)[0, 1]
     )

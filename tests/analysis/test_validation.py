@@ -1,7 +1,6 @@
 from __future__ import annotations
 
 import pytest
-from analysis_study import SUBJECTS
 from scipy.stats import binomtest
 
 from quadshake_cli.analysis.validation import validation_pairs, win_rate_table, win_rates
@@ -19,9 +18,9 @@ def test_perturbed_parameter_and_direction_are_recovered(study):
     assert list(first["opt_slot"]) == ["A", "B"] * 3
 
 
-def test_overall_and_per_parameter_win_rates(study):
+def test_overall_and_per_parameter_win_rates(study, spec):
     handshakes, _ = study
-    outcomes = [o for v in SUBJECTS.values() for o in v[5]]
+    outcomes = [o for v in spec.SUBJECTS.values() for o in v[5]]
     wins, decided = sum(o == 1 for o in outcomes), sum(o is not None for o in outcomes)
     rates = {r.label: r for r in win_rates(handshakes)}
     overall = rates["Overall"]
