@@ -35,8 +35,11 @@ def main() -> None:
             wall = time.perf_counter() - start
         ok = sum(o.ok for o in outcomes)
         rates[workers] = ok / wall * 60.0
-        print(f"{workers} worker(s): {ok}/{len(tasks)} subjects in {wall:.1f} s "
-              f"-> {rates[workers]:.2f} subjects/min", flush=True)
+        print(
+            f"{workers} worker(s): {ok}/{len(tasks)} subjects in {wall:.1f} s "
+            f"-> {rates[workers]:.2f} subjects/min",
+            flush=True,
+        )
     print(f"\n{'protocol':<22}{protocol.name:>16}")
     print(f"{'CPU cores':<22}{os.cpu_count():>16}")
     print(f"{'subjects/min, 1 worker':<22}{rates[1]:>16.2f}")
