@@ -116,6 +116,11 @@ def correlation_heatmap(corr, path: Path, labels: Mapping[str, str] | None = Non
     plt = _pyplot()
     names = [(labels or {}).get(c, c) for c in corr.columns]
     values = corr.to_numpy(dtype=float)
+    if values.size == 0:  # fewer than 2 subjects with varying values: nothing to correlate
+        fig, ax = plt.subplots(figsize=(4, 2))
+        ax.axis("off")
+        ax.text(0.5, 0.5, "Not enough subjects for correlations", ha="center", va="center")
+        return _save(fig, path)
     size = 1.0 + 0.6 * len(names)
     fig, ax = plt.subplots(figsize=(size + 1.5, size), layout="constrained")
     image = ax.imshow(values, vmin=-1, vmax=1, cmap="RdBu_r")

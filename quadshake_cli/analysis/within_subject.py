@@ -16,6 +16,7 @@ from quadshake_cli.analysis import schema as s
 from quadshake_cli.analysis.table import DASH, Table, fmt, fmt_p
 
 PAIRS = (("learning", "testing"), ("learning", "optimized"), ("testing", "optimized"))
+MIN_SUBJECTS = 2  # below this no within-subject test is reported
 
 
 @dataclass(frozen=True)
@@ -80,7 +81,7 @@ def compare(handshakes, metric: str) -> WithinSubject:
     n = int(means.shape[0])
     nan = float("nan")
     chi2 = p = w = nan
-    if n >= 2:
+    if n >= MIN_SUBJECTS:
         cols = [means[c].to_numpy() for c in s.CATEGORIES]
         if not all(np.allclose(cols[0], c) for c in cols[1:]):
             chi2, p = (float(v) for v in friedmanchisquare(*cols))
@@ -88,7 +89,8 @@ def compare(handshakes, metric: str) -> WithinSubject:
     raw = []
     for a, b in PAIRS:
         d = means[a].to_numpy() - means[b].to_numpy()
-        raw.append(float(wilcoxon(means[a], means[b]).pvalue) if np.count_nonzero(d) else nan)
+        testable = n >= MIN_SUBJECTS and np.count_nonzero(d) > 0
+        raw.append(float(wilcoxon(means[a], means[b]).pvalue) if testable else nan)
     adjusted = holm(raw)
     post = tuple(
         PostHoc(a, b, raw[i], float(adjusted[i]), rank_biserial(means[a], means[b]))

@@ -53,3 +53,10 @@ def test_study_figures(study, tmp_path, name):
     else:
         figures.metric_distributions(handshakes, path)
     _png_ok(path)
+
+
+def test_heatmap_of_an_empty_matrix_says_so(tmp_path):
+    import pandas as pd
+
+    path = figures.correlation_heatmap(pd.DataFrame(), tmp_path / "empty.png")
+    _png_ok(path)

@@ -74,3 +74,10 @@ def test_subjects_missing_a_category_are_dropped(study):
     assert compare(handshakes[~drop], "dtw_m").n_subjects == 3
     table = within_subject_table(handshakes)
     assert table.rows[0][1] == "4"
+
+
+def test_a_single_subject_gets_no_tests(study):
+    handshakes, _ = study
+    r = compare(handshakes[handshakes["subject"] == "01"], "dtw_m")
+    assert r.n_subjects == 1 and np.isnan(r.chi2)
+    assert all(np.isnan(ph.p_raw) and np.isnan(ph.p_holm) for ph in r.post_hoc)
