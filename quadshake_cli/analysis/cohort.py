@@ -64,6 +64,13 @@ def metrics_by_category(
             f"Amplitude and frequency errors are undefined for the {n_passive} passive handshakes "
             "(excluded from their means)."
         )
+    if "frequency_flag" in handshakes.columns:
+        flagged = int(handshakes["frequency_flag"].eq(True).sum())
+        if flagged:
+            notes.append(
+                f"{flagged} handshake(s) flagged: spectral and zero-crossing frequencies differ "
+                "by more than 10 %."
+            )
     counts = ", ".join(
         f"{s.CATEGORY_LABELS[c]}: {int((handshakes['category'] == c).sum())}" for c in s.CATEGORIES
     )

@@ -57,3 +57,11 @@ def test_undisclosed_column_appears_only_when_present(study):
     handshakes.loc[handshakes["subject"] == "01", "group"] = "undisclosed"
     groups = {r[1] for r in metrics_by_category(handshakes).rows}
     assert groups == {"F", "M", "U", "T"}
+
+
+def test_frequency_flags_are_counted_in_the_notes(study):
+    handshakes, _ = study
+    handshakes["frequency_flag"] = False
+    handshakes.loc[:2, "frequency_flag"] = True
+    notes = metrics_by_category(handshakes).notes
+    assert any(n.startswith("3 handshake(s) flagged") for n in notes)
