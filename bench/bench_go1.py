@@ -102,12 +102,98 @@ def loop_timing(seconds: float, rate_hz: float) -> dict[str, float]:
         proc.wait(timeout=10)
 
 
+class _PowerPlant:
+    """Wraps the emulator's plant: the PowerProtect measure Σ|tauEst·dq| (W) of every state."""
+
+    def __init__(self, plant) -> None:
+        import time
+
+        self.plant, self.clock = plant, time.perf_counter
+        self.samples: list[tuple[float, float]] = []
+
+    def apply(self, cmd: LowCmd) -> LowState:
+        from quadshake_cli.hal.go1.safety import measured_power_w
+
+        state = self.plant.apply(cmd)
+        self.samples.append((self.clock(), measured_power_w(state)))
+        return state
+
+    def close(self) -> None:
+        self.plant.close()
+
+
+def power_profile(seed: int = 3) -> list[tuple[str, float, float]]:
+    """Peak measured power (W) per phase of stand → sit → paw and three handshakes, on the
+    emulator with a virtual hand and the robots/go1.yaml poses: (phase, peak, peak sustained
+    over 6 consecutive states — what trips the SDK's PowerProtect counter)."""
+    import time
+
+    import numpy as np
+
+    from quadshake_cli.hal.go1.emulator import Go1Emulator, PyBulletPlant
+    from quadshake_cli.hal.go1.robot import Go1Robot
+    from quadshake_cli.hal.go1.safety import GuardSettings
+    from quadshake_cli.hal.sim.hand import HandParams
+    from quadshake_cli.handshake.params import Handshake
+
+    hand = HandParams.sample(np.random.default_rng([seed, 0x4A1D])).with_preference(8.0, 3.0)
+    plant = _PowerPlant(
+        PyBulletPlant(hand, np.random.default_rng(seed), cue_quiet_s=2.5, hand_hold_s=3.3)
+    )
+    emu = Go1Emulator(plant, "127.0.0.1", 0, rng=np.random.default_rng(seed)).start()
+    guards = GuardSettings(watchdog_s=0.25, power_factor=None)  # measure, do not trip
+    marks: list[tuple[str, float]] = []
+    shakes = [
+        ("handshake 5 cm, 2 Hz, k 115", Handshake(5.0, 2.0, 115.0, 3.0)),
+        ("handshake 10 cm, 3.5 Hz, k 200", Handshake(10.0, 3.5, 200.0, 3.0)),
+        ("passive handshake, k 30", Handshake(0.0, 0.0, 30.0, 3.0)),
+    ]
+    try:
+        with Go1Robot("127.0.0.1", emu.address[1], local_host="127.0.0.1", guards=guards) as go1:
+            go1._open()  # the loop damps until told otherwise: the robot collapses to the floor
+            time.sleep(2.0)
+            lying = go1.link.last_state.motors[2].q  # type: ignore[union-attr]
+            marks.append(
+                (f"lying (FR calf {lying:.2f} rad) → stand → sit → paw", time.perf_counter())
+            )
+            go1.prepare()
+            for name, shake in shakes:
+                marks.append((name, time.perf_counter()))
+                go1.perform(shake)
+            marks.append(("paw down (relax)", time.perf_counter()))
+            go1.relax()
+            marks.append(("end", time.perf_counter()))
+    finally:
+        emu.close()
+    t = np.array([a for a, _ in plant.samples])
+    w = np.array([b for _, b in plant.samples])
+    rows = []
+    for (name, t0), (_, t1) in zip(marks[:-1], marks[1:], strict=True):
+        sel = w[(t >= t0) & (t < t1)]
+        if sel.size < 6:
+            continue
+        sustained = np.lib.stride_tricks.sliding_window_view(sel, 6).min(axis=1).max()
+        rows.append((name, float(sel.max()), float(sustained)))
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
     parser.add_argument("--loop-s", type=float, default=None, help="s of loop timing (0: skip)")
     parser.add_argument("--rate", type=float, default=1000.0, help="loop rate, Hz (1000 or 500)")
+    parser.add_argument(
+        "--power", action="store_true", help="peak PowerProtect power per phase, then exit"
+    )
     args = parser.parse_args(argv)
+    if args.power:
+        rows = power_profile()
+        print(f"{'phase':48s} {'peak W':>8s} {'6-state W':>10s}")
+        for name, peak, sustained in rows:
+            print(f"{name:48s} {peak:8.1f} {sustained:10.1f}")
+        top = max(r[2] for r in rows)
+        print(f"largest sustained: {top:.1f} W; PowerProtect limit = factor × 100 W")
+        return 0
     number, repeat = (500, 3) if args.quick else (5000, 7)
 
     cmd, state, limits = typical_cmd(), typical_state(), SafetyLimits()

@@ -27,6 +27,20 @@ network:
   watchdog_s: 0.02            # s without a valid LowState before the legs damp
   encrypt_crc: false          # plain CRC as Unitree's SDK sends by default
   tilt_limit_deg: 15.0        # deg, roll/pitch away from the sitting attitude before damping
+  # PowerProtect (as Unitree's SDK): damp when Σ|tauEst·dq| over the 12 motors exceeds
+  # power_factor × 100 W for 6 consecutive states. Measured on the emulator with a virtual hand
+  # (`python bench/bench_go1.py --power`, robots/go1.yaml poses): lying → stand → sit → paw
+  # peaks at 40 W (35 W sustained over 6 states), a 5 cm / 2 Hz / k 115 handshake 24 W, the
+  # hardest one (10 cm / 3.5 Hz / k 200, the hand shaking 8 cm at 3 Hz) 48 W, passive 21 W.
+  # Factor 2 = 200 W is 4× the largest of those: margin for what the emulator leaves out (rotor
+  # inertia, friction, tauEst noise, a person shaking harder than the model); factor 1, as in
+  # Unitree's examples, would leave only 2×. null disables the guard.
+  power_factor: 2.0           # × 100 W
+  # PositionProtect: damp when a measured joint comes within this of its SDK limit. Armed only
+  # once the robot stands (a Go1 lying down has its calves at the mechanical stop, −2.818 rad,
+  # past the SDK's −2.721); joint targets are clamped to the limits from the first command.
+  position_margin_rad: 0.087  # rad (5°, the SDK's default); null disables the guard
+  overheat_c: 90              # °C, a motor this hot (or reporting mode 0x08) damps the legs
 
 poses:
   # The sitting pose is designed by inverse kinematics on a chosen base pose (hal/sim/posture.py), after the

@@ -91,3 +91,175 @@ def try_cmd(
             f"prefers {hand.amplitude_cm:.1f} cm at {hand.preferred_frequency_hz:.2f} Hz",
         )
     env.out().print(table)
+
+
+@app.command("emulate")
+def emulate_cmd(
+    ctx: typer.Context,
+    host: str = typer.Option("127.0.0.1", "--host", help="Address to listen on (loopback)."),
+    port: int = typer.Option(8007, "--port", help="UDP port to listen on (the Go1's is 8007)."),
+    drop_rate: float = typer.Option(0.0, "--drop-rate", help="Share of answers not sent, 0–1."),
+    delay_ms: float = typer.Option(0.0, "--delay-ms", help="Delay added to every answer, ms."),
+    jitter_ms: float = typer.Option(
+        0.0, "--jitter-ms", help="Extra delay, uniform in [0, J] ms, per answer."
+    ),
+    corrupt_crc_rate: float = typer.Option(
+        0.0, "--corrupt-crc-rate", help="Share of answers sent with a broken CRC, 0–1."
+    ),
+    truncate_rate: float = typer.Option(
+        0.0, "--truncate-rate", help="Share of answers cut short, 0–1."
+    ),
+    silence_after: int = typer.Option(
+        None, "--silence-after", help="Stop answering after this many answers."
+    ),
+    subject_seed: int = typer.Option(
+        None,
+        "--subject-seed",
+        help="A person grasps the paw: the hand of `session start --virtual-subject N` (default: nobody).",
+    ),
+    protocol: str = typer.Option(
+        "chappuis2024",
+        "--protocol",
+        help="The protocol the person was briefed on: when to reach, how long a handshake lasts.",
+    ),
+    shake_s: float = typer.Option(
+        None, "--shake-s", help="s the person expects the robot to shake (default: the protocol's)."
+    ),
+    gui: bool = typer.Option(False, "--gui", help="Open the PyBullet viewer."),
+) -> None:
+    """A Go1 on loopback: answer Unitree's low-level UDP protocol from the PyBullet model (Ctrl-C stops)."""
+    from quadshake_cli.hal.go1.emulator import Faults, HandTiming, run_emulator
+    from quadshake_cli.hal.robot import BackendUnavailable
+    from quadshake_cli.study.protocol import load_protocol
+
+    env = env_of(ctx)
+    try:
+        faults = Faults(
+            drop_rate=drop_rate,
+            delay_s=delay_ms / 1000.0,
+            jitter_s=jitter_ms / 1000.0,
+            corrupt_rate=corrupt_crc_rate,
+            truncate_rate=truncate_rate,
+            silence_after=silence_after,
+        )
+        if silence_after is not None and silence_after < 0:
+            raise ValueError("--silence-after must be ≥ 0")
+        p = load_protocol(protocol)
+        timing = HandTiming(
+            shake_s=p.ranges.duration_s if shake_s is None else shake_s,
+            ready_s=p.grasp.settle_s + p.grasp.nominal_window_s,
+        )
+    except ValueError as exc:
+        if type(exc).__name__ == "ProtocolError":
+            raise
+        raise typer.BadParameter(str(exc)) from exc
+    hand, who = None, "nobody grasps the paw"
+    if subject_seed is not None:
+        from quadshake_cli.study.responders import VirtualSubject
+
+        hand = VirtualSubject(subject_seed, p.ranges).hand
+        who = (
+            f"virtual subject {subject_seed} grasps (prefers {hand.amplitude_cm:.1f} cm at "
+            f"{hand.preferred_frequency_hz:.2f} Hz), expects {timing.shake_s:g} s shakes"
+        )
+    on = [
+        f"{name} {value}"
+        for name, value, active in (
+            ("drop", f"{100 * drop_rate:g} %", drop_rate),
+            ("delay", f"{delay_ms:g} ms", delay_ms),
+            ("jitter", f"{jitter_ms:g} ms", jitter_ms),
+            ("corrupt CRC", f"{100 * corrupt_crc_rate:g} %", corrupt_crc_rate),
+            ("truncate", f"{100 * truncate_rate:g} %", truncate_rate),
+            ("silence after", f"{silence_after} answers", silence_after is not None),
+        )
+        if active
+    ]
+    running: list = []
+
+    def ready(emulator) -> None:
+        running.append(emulator)
+        h, p_ = emulator.address
+        env.message(
+            f"go1 emulator on {h}:{p_}: {who}; faults: {', '.join(on) or 'none'}; Ctrl-C to stop"
+        )
+
+    try:
+        run_emulator(
+            host, port, faults, hand, seed=subject_seed or 0, gui=gui, timing=timing,
+            on_ready=ready,
+        )  # fmt: skip
+    except OSError as exc:
+        raise BackendUnavailable(f"cannot listen on {host}:{port}: {exc}") from exc
+    except KeyboardInterrupt:
+        if running:
+            st = running[0].stats
+            env.message(
+                f"go1 emulator stopped: {st.received} commands, {st.rejected} rejected, "
+                f"{st.limit_violations} beyond limits, {st.answered} answered, {st.dropped} "
+                f"dropped, {st.corrupted} corrupted, {st.truncated} truncated, "
+                f"{st.silenced} silenced"
+            )
+        raise
+
+
+@app.command("check")
+def check_cmd(
+    ctx: typer.Context,
+    robot_ip: str = typer.Option(None, "--robot-ip", help="The Go1's address (no default)."),
+    robot_port: int = typer.Option(None, "--robot-port", help="The Go1's UDP port."),
+    seconds: float = typer.Option(2.0, "--seconds", help="How long to listen, s."),
+) -> None:
+    """Pre-flight check: link, packet rate, drops, battery, joints, temperatures (damping only)."""
+    from quadshake_cli.hal.go1.check import FAIL, WARN, run_check
+    from quadshake_cli.hal.go1.link import LinkError, RobotAddress
+    from quadshake_cli.hal.go1.settings import load_go1_settings
+    from quadshake_cli.hal.robot import BackendUnavailable, RobotFault
+
+    env = env_of(ctx)
+    if robot_ip is None or robot_port is None:
+        raise BackendUnavailable(
+            "robot check needs the robot's address: give --robot-ip and --robot-port "
+            "(there is no default address; for the emulator: --robot-ip 127.0.0.1 --robot-port 8007)"
+        )
+    if not seconds > 0:
+        raise typer.BadParameter(f"--seconds {seconds}: must be > 0")
+    try:
+        address = RobotAddress(robot_ip, robot_port)
+    except LinkError as exc:
+        raise BackendUnavailable(str(exc)) from exc
+    settings = load_go1_settings()
+    report = run_check(
+        address,
+        seconds,
+        rate_hz=settings.rate_hz,
+        local_port=settings.local_port,
+        limits=settings.limits,
+        encrypt_crc=settings.encrypt_crc,
+    )
+    from rich.table import Table
+
+    verdict = "passed" if report.ok else "FAILED"
+    table = Table(title=f"Pre-flight check of {report.address} ({report.seconds:.1f} s): {verdict}")
+    for column in ("check", "value", "status", "note"):
+        table.add_column(column)
+    for item in report.items:
+        table.add_row(item.name, item.value, item.status.upper(), item.note)
+    joints = Table(title="Joints (measured range, limits, clearance, hottest)")
+    for column in ("joint", "q (rad)", "limits (rad)", "clearance (rad)", "°C"):
+        joints.add_column(column)
+    for j in report.joints:
+        measured = (
+            f"{j.q_min:+.3f}" if j.q_max - j.q_min < 5e-4 else f"{j.q_min:+.3f}…{j.q_max:+.3f}"
+        )
+        joints.add_row(
+            j.name, measured, f"[{j.lo:+.3f}, {j.hi:+.3f}]", f"{j.clearance_rad:+.3f}",
+            f"{j.temperature_c}",
+        )  # fmt: skip
+    console = env.out()
+    console.print(table)
+    console.print(joints)
+    warnings = [i for i in report.items if i.status == WARN]
+    for item in warnings:
+        env.message(f"warning: {item.name}: {item.note}")
+    if any(i.status == FAIL for i in report.items):
+        raise RobotFault(f"pre-flight check failed: {report.reason()}")

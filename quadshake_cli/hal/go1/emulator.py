@@ -22,7 +22,7 @@ import math
 import select
 import socket
 import threading
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -283,7 +283,9 @@ class PyBulletPlant:
 
     hand: a HandParams for a virtual person (None: nobody); the hand is cued once the FR leg has
     been in torque mode (kp = 0) and still for ``cue_quiet_s`` s, and told the robot stopped
-    ``hand_hold_s`` s after it grasped. rng: the hand's randomness. gui: PyBullet's viewer.
+    ``hand_hold_s`` s after it grasped (see ``HandTiming``: both follow the protocol); after a
+    posture glide (prepare) it also waits out ``prepare_hold_s`` (default: poses.paw.hold_s).
+    rng: the hand's randomness. gui: PyBullet's viewer. battery_soc: %, reported in every state.
     """
 
     def __init__(
@@ -296,6 +298,8 @@ class PyBulletPlant:
         cue_quiet_s: float = 3.5,
         hand_hold_s: float = 3.3,
         poses=None,
+        battery_soc: int = 90,
+        prepare_hold_s: float | None = None,
     ) -> None:
         from quadshake_cli.hal.sim.posture import PoseSettings, design, stand_up
         from quadshake_cli.hal.sim.world import SimWorld, robots_dir
@@ -310,6 +314,13 @@ class PyBulletPlant:
         self.damping_kd = damping_kd
         self.cue_quiet_s = cue_quiet_s
         self.hand_hold_s = hand_hold_s
+        self.battery_soc = int(battery_soc)
+        # after a posture glide the paw is held still (poses.paw.hold_s) before waiting starts,
+        # and the commands of that hold look exactly like waiting: the person waits it out too
+        self.prepare_hold_s = (
+            self.pose_settings.paw_hold_s if prepare_hold_s is None else prepare_hold_s
+        )
+        self._posing = False
         self.t_s = 0.0
         self.hand = None
         self.hands_done = 0
@@ -346,8 +357,12 @@ class PyBulletPlant:
         )
         speed = math.sqrt(sum(v * v for v in foot_v))
         if self.hand is None:
+            if not torque_mode and cmd.motors[0].kp > 0.0:
+                self._posing = True  # a posture glide: prepare() ends with the paw hold
             self._quiet_s = self._quiet_s + dt if (torque_mode and speed < 0.05) else 0.0
-            if self._quiet_s >= self.cue_quiet_s:
+            needed = self.cue_quiet_s + (self.prepare_hold_s if self._posing else 0.0)
+            if self._quiet_s >= needed:
+                self._posing = False
                 rest = (foot[0] + 0.30, foot[1] - 0.05, foot[2] - 0.25)
                 self.hand = VirtualHand(self.hand_params, rest, dt, self.rng)
                 self._hand_t0 = self.t_s
@@ -399,12 +414,50 @@ class PyBulletPlant:
         return LowState(
             motors=motors,
             imu=Imu((qw, x, y, z), body(ang), body(spec), (roll, pitch, yaw), 40),
-            bms=BmsState(1, 2, 1, 90, -2000, 12, (30, 30), (32, 32), (3900,) * 8 + (0, 0)),
+            bms=BmsState(
+                1, 2, 1, self.battery_soc, -2000, 12, (30, 30), (32, 32), (3900,) * 8 + (0, 0)
+            ),
             tick=int(self.t_s * 1000) & 0xFFFFFFFF,
         )
 
     def close(self) -> None:
         self.world.close()
+
+
+@dataclass(frozen=True)
+class HandTiming:
+    """When the emulator's person reaches for the paw and when they expect the robot to stop.
+
+    The emulator does not see the protocol, and the commanded motion cannot tell it either: a
+    passive handshake (a = f = 0) commands no motion at all, so its start and end are invisible
+    in the LowCmds, and the start of an active one is hidden in the detector's latency. Like a
+    briefed subject, the person knows the protocol's timing instead:
+
+    shake_s: s the robot shakes (the protocol's handshake duration); ready_s: s the paw must have
+    been still in torque mode before the person reaches (the protocol's settle_s +
+    nominal_window_s, so that the detector has its nominal torques before the hand arrives);
+    latency_s: s from the hand closing to the robot's detection of the grasp (the tug, ~0.15 s,
+    and the debounce), added to shake_s to place the robot's stop.
+    """
+
+    shake_s: float = 3.0
+    ready_s: float = 2.0
+    latency_s: float = 0.3
+    margin_s: float = 0.25
+
+    def __post_init__(self) -> None:
+        if not (self.shake_s >= 0 and self.ready_s >= 0 and self.latency_s >= 0):
+            raise ValueError("hand timing: shake_s, ready_s and latency_s must be ≥ 0 s")
+
+    @property
+    def cue_quiet_s(self) -> float:
+        """s of a still paw in torque mode before the person is cued."""
+        return self.ready_s + self.margin_s
+
+    @property
+    def hand_hold_s(self) -> float:
+        """s from the hand closing to the moment the person is told the robot stopped."""
+        return self.shake_s + self.latency_s
 
 
 def run_emulator(
@@ -414,15 +467,34 @@ def run_emulator(
     hand=None,
     seed: int = 0,
     gui: bool = False,
+    timing: HandTiming | None = None,
+    on_ready: Callable[[Go1Emulator], None] | None = None,
 ) -> EmulatorStats:
-    """Serve a PyBullet Go1 on host:port until Ctrl-C; the final counters (for the CLI)."""
+    """Serve a PyBullet Go1 on host:port until interrupted; the final counters.
+
+    hand: the person's HandParams (None: nobody grasps); timing: when they reach and let go;
+    on_ready: called with the emulator once it listens (the CLI prints its status line there).
+    Ctrl-C (KeyboardInterrupt) closes the emulator and propagates; read the counters from the
+    emulator given to on_ready.
+    """
+    timing = timing or HandTiming()
     rng = np.random.default_rng(seed)
-    plant = PyBulletPlant(hand=hand, rng=np.random.default_rng([seed, 1]), gui=gui)
-    emulator = Go1Emulator(plant, host, port, faults, rng)
+    plant = PyBulletPlant(
+        hand=hand,
+        rng=np.random.default_rng([seed, 1]),
+        gui=gui,
+        cue_quiet_s=timing.cue_quiet_s,
+        hand_hold_s=timing.hand_hold_s,
+    )
     try:
+        emulator = Go1Emulator(plant, host, port, faults, rng)
+    except OSError:
+        plant.close()
+        raise
+    try:
+        if on_ready is not None:
+            on_ready(emulator)
         emulator.serve()
-    except KeyboardInterrupt:
-        pass
     finally:
         emulator.close()
     return emulator.stats

@@ -177,8 +177,8 @@ class Go1Robot:
 
     controller, grasp: the protocol's settings; return_s: s to glide back; grasp_timeout_s: s of
     waiting before GraspTimeout; local_port / local_host: our UDP end; poses: stand/sit/paw
-    settings (robots/go1.yaml); limits, guards: the safety layer (robots/go1.yaml); encrypt_crc:
-    send the transformed CRC; connect_timeout_s: s to wait for the first LowState; stand_s: s to
+    settings (robots/go1.yaml); limits, guards, encrypt_crc: the safety layer and the CRC form
+    (None: from robots/go1.yaml and the bench config, see hal/go1/settings.py); connect_timeout_s: s to wait for the first LowState; stand_s: s to
     glide from the pose found to standing.
     """
 
@@ -194,7 +194,7 @@ class Go1Robot:
         poses=None,
         limits: SafetyLimits | None = None,
         guards: GuardSettings | None = None,
-        encrypt_crc: bool = False,
+        encrypt_crc: bool | None = None,
         local_host: str = "",
         connect_timeout_s: float = 1.0,
         stand_s: float = 2.0,
@@ -219,8 +219,15 @@ class Go1Robot:
         self.local_port, self.local_host = local_port, local_host
         self.pose_settings = poses or PoseSettings.from_yaml(Path(robots_dir()) / "go1.yaml")
         self.poses = design(self.pose_settings)
-        self.limits = limits or SafetyLimits()
-        self.guards = guards or GuardSettings()
+        if limits is None or guards is None or encrypt_crc is None:
+            from quadshake_cli.hal.go1.settings import load_go1_settings
+
+            settings = load_go1_settings()  # robots/go1.yaml, then $QUADSHAKE_GO1_CONFIG
+            limits = limits or settings.limits
+            guards = guards or settings.guards
+            encrypt_crc = settings.encrypt_crc if encrypt_crc is None else encrypt_crc
+        self.limits = limits
+        self.guards = guards
         self.encrypt_crc = encrypt_crc
         self.connect_timeout_s = connect_timeout_s
         self.stand_s = stand_s
@@ -290,14 +297,18 @@ class Go1Robot:
         ps, poses = self.pose_settings, self.poses
         kp, kd = ps.kp_nm_per_rad, ps.kd_nms_per_rad
         safety.tilt.clear_reference()
-        for start, end, duration in (
-            (None, poses.stand, self.stand_s),
-            (poses.stand, poses.stand, ps.stand_settle_s),
-            (poses.stand, poses.sit, ps.sit_s),
-            (poses.sit, poses.paw, ps.paw_s),
+        for i, (start, end, duration) in enumerate(
+            (
+                (None, poses.stand, self.stand_s),
+                (poses.stand, poses.stand, ps.stand_settle_s),
+                (poses.stand, poses.sit, ps.sit_s),
+                (poses.sit, poses.paw, ps.paw_s),
+            )
         ):
             glide = Glide(start, end, duration, kp, kd)
             self._run(glide, glide.done, timeout_s=duration + 5.0)
+            if i == 1:  # standing and settled: from here on no joint belongs near its limit
+                safety.arm_position_protect()
         hold = PawBehaviour(self.controller, poses.p_nom, poses.paw, kp, kd, hold_s=ps.paw_hold_s)
         self._run(hold, hold.done, timeout_s=ps.paw_hold_s + 5.0)
         rpy = self.link.last_state.imu.rpy  # type: ignore[union-attr]

@@ -313,7 +313,7 @@ class GuardSettings:
 
     watchdog_s: float = 0.02
     tilt_limit_deg: float = 15.0
-    power_factor: float | None = 5.0
+    power_factor: float | None = 2.0  # robots/go1.yaml explains the choice
     position_margin_rad: float | None = 0.087
     overheat_c: int = 90
 
@@ -331,6 +331,11 @@ class Safety:
     Once a guard trips the fault latches: every later command is ``damping_cmd()`` until
     ``reset()``. ``trip(reason)`` may be called from any thread (Ctrl-C, operator, session).
     Until the first valid state arrives commands are damping too, without a fault.
+
+    PositionProtect is *disarmed* at first: a Go1 lying on the floor has its calves folded to
+    within a few hundredths of a radian of their limit (−2.721 rad), so the guard would trip
+    before the robot could stand. The owner arms it (``arm_position_protect``) once the robot
+    stands; PositionLimit (the clamp of every joint target) is active from the first command.
     """
 
     def __init__(
@@ -346,7 +351,12 @@ class Safety:
         self.power = PowerProtect(guards.power_factor) if guards.power_factor else None
         self._lock = threading.Lock()
         self.fault: str | None = None
+        self.position_armed = False
         self._damping = damping_cmd()
+
+    def arm_position_protect(self, armed: bool = True) -> None:
+        """Check measured joints against their limits from the next state on (or stop)."""
+        self.position_armed = armed
 
     def trip(self, reason: str) -> None:
         """Latch a fault (the first reason is kept). Thread-safe, idempotent."""
@@ -365,7 +375,7 @@ class Safety:
         """Account for one valid LowState; returns the fault reason if one (now) holds."""
         self.watchdog.feed()
         reason = self.tilt.check(state)
-        if reason is None and self.guards.position_margin_rad is not None:
+        if reason is None and self.position_armed and self.guards.position_margin_rad is not None:
             reason = position_protect(state, self.limits, self.guards.position_margin_rad)
         if reason is None and self.power is not None and not self.power.check(state):
             reason = f"power protection: {measured_power_w(state):.0f} W > {self.power.limit_w:g} W"

@@ -249,4 +249,4 @@ def test_power_guard_in_supervisor_and_trip_from_outside() -> None:
 
 def test_guard_settings_from_robot_settings() -> None:
     g = GuardSettings.from_mapping({"watchdog_s": 0.05, "tilt_limit_deg": 10.0, "rate_hz": 1000})
-    assert g.watchdog_s == 0.05 and g.tilt_limit_deg == 10.0 and g.power_factor == 5.0
+    assert g.watchdog_s == 0.05 and g.tilt_limit_deg == 10.0 and g.power_factor == 2.0
