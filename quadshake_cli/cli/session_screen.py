@@ -17,7 +17,7 @@ def status_panel(status: Status) -> Panel:
     head.add_column()
     trial = f"{status.trial}  ({status.index}/{status.total})" if status.total else status.trial
     head.add_row("phase", f"{status.phase}   trial {trial}")
-    running = f"{status.slot}: {status.handshake}" if status.slot else "—"
+    running = f"{status.slot}: {status.handshake}" if status.slot else (status.handshake or "—")
     head.add_row("handshake", running)
     head.add_row("robot", status.robot_state or "—")
     head.add_row("last answer", status.last_answer or "—")

@@ -208,7 +208,7 @@ class SessionRunner:
             self._interrupted(robot, f"{type(exc).__name__}: {exc}")
             raise
         self._event({"type": "completed"})
-        self._show(phase="complete", robot_state="relaxed", message="session complete")
+        self._show(phase="complete", robot_state="relaxed", message="session complete", keys="")
         return self.session
 
     def _interrupted(self, robot: Robot, reason: str) -> None:
@@ -216,7 +216,7 @@ class SessionRunner:
             robot.stop()
         finally:
             self._event({"type": "interrupted", "reason": reason})
-            self._show(robot_state="damped", message=f"interrupted: {reason}")
+            self._show(robot_state="damped", message=f"interrupted: {reason}", keys="")
 
     # --- phase 1 ----------------------------------------------------------------------------
     def _training(self, robot: Robot) -> None:
@@ -387,7 +387,8 @@ class SessionRunner:
 
     def _ask(self, question: Question) -> str:
         keys = "  ".join(f"[{k}] {v}" for k, v in question.keys.items())
-        self._show(keys=keys, robot_state="waiting for the answer", slot="")
+        asked = " · ".join(f"{slot}: {h.label()}" for slot, h in question.handshakes.items())
+        self._show(keys=keys, robot_state="waiting for the answer", slot="", handshake=asked)
         while True:
             key = self.responder.respond(question)
             if key == "p":
