@@ -12,6 +12,9 @@
   about its joint axis: 0.0045 kg m^2 (hip, thigh), 0.0101 kg m^2 (calf), since PyBullet has no armature.
   Collision: trunk box, hip cylinders, thigh and calf boxes (the rump sits on the rear thighs), foot
   spheres r 0.02 m at the end of each calf. Lateral friction 1.0 on every link.
+  Contacts are compliant (stiffness 3e4 N/m, damping 500 N s/m: about 3 mm of squash under the 80 N on
+  the front-left foot, like the Go1's rubber foot). Rigid contacts left PyBullet's iterative solver
+  unconverged in the sitting pose (it ran all 50 iterations) and the residual let the base creep ~0.05 mm/s.
   The foot is part of the calf link: foot centre = calf frame origin + (0, 0, -0.213) m.
 -->
 <robot name="go1">
@@ -33,6 +36,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="FR_hip_joint" type="revolute">
@@ -60,6 +65,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="FR_thigh_joint" type="revolute">
@@ -87,6 +94,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="FR_calf_joint" type="revolute">
@@ -123,6 +132,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="FL_hip_joint" type="revolute">
@@ -150,6 +161,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="FL_thigh_joint" type="revolute">
@@ -177,6 +190,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="FL_calf_joint" type="revolute">
@@ -213,6 +228,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="RR_hip_joint" type="revolute">
@@ -240,6 +257,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="RR_thigh_joint" type="revolute">
@@ -267,6 +286,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="RR_calf_joint" type="revolute">
@@ -303,6 +324,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="RL_hip_joint" type="revolute">
@@ -330,6 +353,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="RL_thigh_joint" type="revolute">
@@ -357,6 +382,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
   <joint name="RL_calf_joint" type="revolute">
@@ -393,6 +420,8 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <stiffness value="30000"/>
+      <damping value="500"/>
     </contact>
   </link>
 </robot>

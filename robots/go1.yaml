@@ -54,10 +54,11 @@ poses:
     pitch_deg: 30.0                 # deg, nose-up body pitch the pose is designed for (it settles lower)
     trunk_height_m: 0.24            # m, trunk origin above the ground in the design
     rear_feet_xy_m: [-0.10, 0.13]   # m, rear feet on the ground: x, |y| from the trunk origin
-    front_left_foot_xy_m: [0.17, 0.0]   # m, front-left foot on the ground: x, y from the trunk origin
+    front_left_foot_xy_m: [0.20, -0.02] # m, front-left foot on the ground: x, y from the trunk origin;
+                                    # forward and under the body, so a pull on the paw does not lift the RL knee
     duration_s: 2.0                 # s, smooth-step from standing to sitting
   paw:
-    foot_trunk_m: [0.36, -0.15, -0.14]  # m, FR foot in the trunk frame (17 cm from the hip-roll axis)
+    foot_trunk_m: [0.36, -0.16, -0.15]  # m, FR foot in the trunk frame (18.8 cm from the hip-roll axis)
     duration_s: 1.0                 # s, smooth-step of the FR joints to the paw pose
     hold_s: 1.5                     # s, under the Cartesian PD before the robot is ready
   gains:

@@ -22,7 +22,7 @@ SDK_MAX = (1.047, 2.966, -0.837)
 def test_yaml_poses_are_read() -> None:
     settings = PoseSettings.from_yaml(robots_dir() / "go1.yaml")
     assert settings.sit_height_m == pytest.approx(0.24)
-    assert settings.paw_trunk_m == (0.36, -0.15, -0.14)
+    assert settings.paw_trunk_m == (0.36, -0.16, -0.15)
 
 
 def test_designed_targets_are_within_the_sdk_limits_and_put_feet_on_the_ground() -> None:

@@ -62,11 +62,6 @@ def test_posture_tilt_stays_under_3_degrees(session_drift) -> None:
     assert math.degrees(session_drift[0]) < 3.0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known gap: the 10 cm / 3.5 Hz / k 200 corner slides the base ~4.5 mm at once; "
-    "9 handshakes reach ~6.4 mm (spec: < 5 mm)",
-)
 def test_posture_slide_stays_under_5_mm(session_drift) -> None:
     assert session_drift[1] < 0.005
 
