@@ -1,5 +1,7 @@
 """PNG figures (matplotlib, Agg backend, no display): beliefs, sample handshakes, correlations,
-satisfaction, metric distributions. Every function writes its file(s) and returns the path(s)."""
+satisfaction, metric distributions. Every function writes its file(s) and returns the path(s).
+
+Layouts use fixed margins: matplotlib's layout engines double the rendering time."""
 
 from __future__ import annotations
 
@@ -65,7 +67,8 @@ def belief_evolution(
             fig.savefig(path, dpi=80, pil_kwargs={"compress_level": 1})
             paths.append(path)
         plt.close(fig)
-    fig, axes = plt.subplots(3, 1, figsize=(6, 7), sharex=True, layout="constrained")
+    fig, axes = plt.subplots(3, 1, figsize=(6, 7), sharex=True)
+    fig.subplots_adjust(left=0.15, right=0.97, top=0.95, bottom=0.07, hspace=0.12)
     for sid, arr in arrays.items():
         for i in range(3):
             axes[i].plot(np.arange(arr.shape[0]), arr[:, i], marker=".", label=sid)
@@ -87,7 +90,8 @@ def sample_handshake(frame, path: Path, title: str = "", fs: float = 1000.0) -> 
     shaking = (frame["state"] == "shaking").to_numpy()
     t0 = t[np.argmax(shaking)] if shaking.any() else t[0]
     t = t - t0
-    fig, (ax_z, ax_t) = plt.subplots(1, 2, figsize=(10, 3.5), layout="constrained")
+    fig, (ax_z, ax_t) = plt.subplots(1, 2, figsize=(10, 3.5))
+    fig.subplots_adjust(left=0.07, right=0.98, top=0.88, bottom=0.15, wspace=0.25)
     ax_z.plot(t, 100 * frame["z_d_m"].to_numpy(float), label="intended")
     ax_z.plot(t, 100 * frame["z_m"].to_numpy(float), label="actual")
     hand = frame["hand_z_m"].to_numpy(float)
@@ -122,7 +126,8 @@ def correlation_heatmap(corr, path: Path, labels: Mapping[str, str] | None = Non
         ax.text(0.5, 0.5, "Not enough subjects for correlations", ha="center", va="center")
         return _save(fig, path)
     size = 1.0 + 0.6 * len(names)
-    fig, ax = plt.subplots(figsize=(size + 1.5, size), layout="constrained")
+    fig, ax = plt.subplots(figsize=(size + 2.5, size + 1.0))
+    fig.subplots_adjust(left=0.22, right=0.98, top=0.97, bottom=0.22)
     image = ax.imshow(values, vmin=-1, vmax=1, cmap="RdBu_r")
     ax.set_xticks(range(len(names)), names, rotation=45, ha="right")
     ax.set_yticks(range(len(names)), names)
@@ -143,7 +148,8 @@ def satisfaction_bars(subjects, path: Path) -> Path:
     groups = list(counts)
     x = np.arange(len(s.RATINGS))
     width = 0.8 / len(groups)
-    fig, ax = plt.subplots(figsize=(6, 3.5), layout="constrained")
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    fig.subplots_adjust(left=0.1, right=0.97, top=0.9, bottom=0.1)
     for i, g in enumerate(groups):
         ax.bar(x + i * width, [counts[g][r] for r in s.RATINGS], width, label=g.capitalize())
     ax.set_xticks(x + 0.4 - width / 2, [r.capitalize() for r in s.RATINGS])
@@ -157,9 +163,8 @@ def metric_distributions(handshakes, path: Path, metrics: Mapping[str, str] | No
     """Box plots of each metric per handshake category (NaN values left out)."""
     plt = _pyplot()
     metrics = dict(s.METRICS if metrics is None else metrics)
-    fig, axes = plt.subplots(
-        1, len(metrics), figsize=(3.2 * len(metrics), 3.5), squeeze=False, layout="constrained"
-    )
+    fig, axes = plt.subplots(1, len(metrics), figsize=(3.2 * len(metrics), 3.5), squeeze=False)
+    fig.subplots_adjust(left=0.04, right=0.99, top=0.9, bottom=0.2, wspace=0.3)
     for ax, (metric, label) in zip(axes[0], metrics.items(), strict=True):
         data = []
         for c in s.CATEGORIES:

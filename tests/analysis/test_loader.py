@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,11 +14,17 @@ from quadshake_cli.analysis.loader import load_sessions
 from quadshake_cli.analysis.synthetic_study import write_synthetic_study
 
 
-@pytest.fixture
-def sessions(tmp_path):
-    root = tmp_path / "sessions"
+@pytest.fixture(scope="module")
+def pristine(tmp_path_factory):
+    root = tmp_path_factory.mktemp("pristine") / "sessions"
     write_synthetic_study(root, 3, np.random.default_rng(0), training_pairs=2, validation_pairs=2)
     return root
+
+
+@pytest.fixture
+def sessions(pristine, tmp_path):
+    """A fresh copy of the three-subject study for each test (tests edit it)."""
+    return Path(shutil.copytree(pristine, tmp_path / "sessions"))
 
 
 def _edit(path, **changes):

@@ -13,14 +13,14 @@ from quadshake_cli.analysis.synthetic_study import write_synthetic_study
 @pytest.fixture(scope="module")
 def result(tmp_path_factory):
     root = tmp_path_factory.mktemp("sessions")
-    write_synthetic_study(root, 3, np.random.default_rng(4), training_pairs=3, validation_pairs=2)
+    write_synthetic_study(root, 3, np.random.default_rng(4), training_pairs=2, validation_pairs=1)
     out = tmp_path_factory.mktemp("report")
     return analyze(root, out, include_pilot=True, workers=1), out
 
 
 def test_csvs_tables_and_figures_are_written(result):
     res, out = result
-    assert res.n_subjects == 3 and res.n_handshakes == 3 * (6 + 1 + 4)
+    assert res.n_subjects == 3 and res.n_handshakes == 3 * (4 + 1 + 2)
     assert res.warnings == []
     handshakes = pd.read_csv(out / "handshakes.csv")
     assert len(handshakes) == res.n_handshakes
