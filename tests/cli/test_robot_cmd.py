@@ -1,0 +1,161 @@
+"""`quadshake robot emulate` and `robot check` against emulators on 127.0.0.1 (free ports)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator, PyBulletPlant
+from quadshake_cli.hal.go1.link import RobotAddress, UdpLink
+from quadshake_cli.hal.go1.safety import damping_cmd
+from quadshake_cli.hal.go1.wire import BmsState, LowCmd, LowState, MotorState
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+class RecordingPlant:
+    """Wraps a plant and keeps every command it was given."""
+
+    def __init__(self, plant) -> None:
+        self.plant = plant
+        self.commands: list[LowCmd] = []
+
+    def apply(self, cmd: LowCmd) -> LowState:
+        self.commands.append(cmd)
+        return self.plant.apply(cmd)
+
+    def close(self) -> None:
+        self.plant.close()
+
+
+class FixedPlant:
+    """Answers every command with the same state (battery %, motor °C, joint angles rad)."""
+
+    def __init__(self, soc: int = 80, temperature: int = 40, q: float = 0.5) -> None:
+        qs = [0.0, 0.8, -1.6] * 4
+        motors = tuple(
+            MotorState(0x0A, qs[i] * q / 0.5, 0.0, 0.0, 0.0, temperature) for i in range(12)
+        )
+        self.state = LowState(motors=motors + (MotorState(),) * 8, bms=BmsState(soc=soc, status=1))
+
+    def apply(self, cmd: LowCmd) -> LowState:
+        return self.state
+
+    def close(self) -> None:
+        pass
+
+
+def free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_check_needs_an_address(cli) -> None:
+    r = cli("robot", "check")
+    assert r.code == 4 and "--robot-ip" in r.err and r.err.count("\n") == 1
+    r = cli("robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", "0")
+    assert r.code == 4 and "1–65535" in r.err
+
+
+def test_check_nothing_answers(cli) -> None:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as nobody:
+        nobody.bind(("127.0.0.1", 0))
+        port = str(nobody.getsockname()[1])
+        r = cli(
+            "robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", port, "--seconds", "0.2"
+        )
+    assert r.code == 4 and "no valid LowState" in r.err
+
+
+def test_check_passes_on_the_emulator_and_only_damps(cli) -> None:
+    plant = RecordingPlant(PyBulletPlant())
+    with Go1Emulator(plant, "127.0.0.1", 0).start() as emu:
+        port = str(emu.address[1])
+        r = cli(
+            "robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", port, "--seconds", "0.5"
+        )
+    assert r.code == 0, r.err
+    assert "passed" in r.out and "90 % (discharging)" in r.out and "FR_2" in r.out
+    assert len(plant.commands) > 100
+    assert all(c == damping_cmd() for c in plant.commands)  # never anything but damping
+    # the emulated robot collapses in damping: calves at the mechanical stop, past the SDK limit
+    assert "warning: joint positions" in r.err and "FR_2" in r.err
+
+
+@pytest.mark.parametrize(
+    ("plant", "faults", "needles"),
+    [
+        (FixedPlant(soc=12), None, ["battery: 12 % < 20 %"]),
+        (FixedPlant(temperature=95), None, ["motor temperatures", "overheating"]),
+        (FixedPlant(q=0.5 * 1.9), None, ["beyond their limits: FR_2"]),  # calves −3.04 rad
+        (FixedPlant(), Faults(drop_rate=0.3), ["packet rate", "lossy link"]),
+        (FixedPlant(), Faults(corrupt_rate=0.1), ["dropped packets", "CRC"]),
+    ],
+)
+def test_check_fails_with_the_reason(cli, plant, faults, needles) -> None:
+    with Go1Emulator(plant, "127.0.0.1", 0, faults, np.random.default_rng(1)).start() as emu:
+        port = str(emu.address[1])
+        r = cli(
+            "robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", port, "--seconds", "0.4"
+        )
+    assert r.code == 1
+    line = [x for x in r.err.splitlines() if x.startswith("quadshake:")]
+    assert len(line) == 1 and "pre-flight check failed" in line[0]
+    for needle in needles:
+        assert needle in line[0]
+    assert "FAILED" in r.out
+
+
+def test_emulate_refuses_bad_options(cli) -> None:
+    assert cli("robot", "emulate", "--drop-rate", "1.5").code == 2
+    assert cli("robot", "emulate", "--silence-after", "-1").code == 2
+    r = cli("robot", "emulate", "--protocol", "no-such-protocol")
+    assert r.code == 3
+
+
+def start_emulator(*args: str) -> tuple[subprocess.Popen, int, str]:
+    """`quadshake robot emulate` in its own process on a free port; (process, port, status)."""
+    port = free_port()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "quadshake_cli", "robot", "emulate", "--port", str(port), *args],
+        cwd=ROOT,
+        stderr=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
+    status = proc.stderr.readline()  # printed once it listens
+    return proc, port, status
+
+
+def stop_emulator(proc: subprocess.Popen) -> tuple[int, str]:
+    proc.send_signal(signal.SIGINT)
+    _, rest = proc.communicate(timeout=20)
+    return proc.returncode, rest
+
+
+def test_emulate_answers_and_ctrl_c_exits_130() -> None:
+    proc, port, status = start_emulator("--drop-rate", "0.5", "--subject-seed", "3")
+    try:
+        assert status.startswith(f"go1 emulator on 127.0.0.1:{port}:")
+        assert "virtual subject 3 grasps" in status and "drop 50 %" in status
+        with UdpLink(RobotAddress("127.0.0.1", port), local_host="127.0.0.1") as link:
+            answers = 0
+            for _ in range(40):
+                link.send(damping_cmd())
+                answers += link.wait(0.2) is not None
+            time.sleep(0.1)
+    finally:
+        code, rest = stop_emulator(proc)
+    assert 5 <= answers <= 35  # half of them dropped
+    assert code == 130
+    assert "go1 emulator stopped: 40 commands, 0 rejected" in rest

@@ -1,0 +1,191 @@
+"""Whole sessions over UDP: `quadshake session start --backend go1` against the loopback emulator.
+
+The virtual subject's hand lives in the emulator (`robot emulate --subject-seed N` is the hand of
+`--virtual-subject N`); it reaches and lets go on the protocol's timing (`--protocol`).
+
+The machine these tests run on is shared by other suites (load 3–4 on 2 cores): scheduling stalls
+of 20–30 ms happen, so the whole-session tests give Go1Robot a bench config with a 0.25 s watchdog
+(the 20 ms default is what robots/go1.yaml ships, and what test_emulator.py checks tightly).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator, HandTiming, PyBulletPlant
+from quadshake_cli.hal.go1.safety import damping_cmd
+from quadshake_cli.hal.go1.settings import BENCH_CONFIG_ENV
+from quadshake_cli.hal.go1.wire import MODE_DAMPING, LowCmd, LowState
+from quadshake_cli.study.protocol import load_protocol
+from quadshake_cli.study.responders import VirtualSubject
+
+ROOT = Path(__file__).resolve().parents[2]
+SHORT = ROOT / "tests" / "data" / "short.yaml"
+
+
+class RecordingPlant:
+    """Wraps a plant and keeps every command it was given."""
+
+    def __init__(self, plant) -> None:
+        self.plant = plant
+        self.commands: list[LowCmd] = []
+
+    def apply(self, cmd: LowCmd) -> LowState:
+        self.commands.append(cmd)
+        return self.plant.apply(cmd)
+
+    def close(self) -> None:
+        self.plant.close()
+
+
+def start_emulator(*args: str) -> tuple[subprocess.Popen, int, str]:
+    """`quadshake robot emulate` in its own process on a free port; (process, port, status)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "quadshake_cli", "robot", "emulate", "--port", str(port), *args],
+        cwd=ROOT,
+        stderr=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
+    return proc, port, proc.stderr.readline()  # the status line: it listens
+
+
+def stop_emulator(proc: subprocess.Popen) -> tuple[int, str]:
+    """Ctrl-C; (exit status, the rest of its stderr: the final counters)."""
+    proc.send_signal(signal.SIGINT)
+    _, rest = proc.communicate(timeout=20)
+    return proc.returncode, rest
+
+
+@pytest.fixture
+def bench_config(tmp_path, monkeypatch):
+    def make(watchdog_s: float) -> Path:
+        path = tmp_path / f"bench-{watchdog_s}.yaml"
+        path.write_text(f"network:\n  watchdog_s: {watchdog_s}  # s\n")
+        monkeypatch.setenv(BENCH_CONFIG_ENV, str(path))
+        return path
+
+    return make
+
+
+def session(cli, sessions: Path, port: int, protocol: Path, subject: str = "g1"):
+    return cli(
+        "session", "start", "--subject", subject, "--backend", "go1",
+        "--robot-ip", "127.0.0.1", "--robot-port", str(port), "--virtual-subject", "1",
+        "--no-input", "--protocol", str(protocol), "--sessions-dir", str(sessions),
+        "--seed", "1855795074",
+    )  # fmt: skip
+
+
+def records(sessions: Path, subject: str = "g1") -> tuple[dict, list[dict]]:
+    folder = sessions / subject
+    summary = yaml.safe_load((folder / "session.yaml").read_text())
+    events = [json.loads(x) for x in (folder / "events.jsonl").read_text().splitlines()]
+    return summary, events
+
+
+@pytest.mark.slow
+def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
+    bench_config(0.25)
+    proc, port, status = start_emulator("--subject-seed", "1", "--protocol", str(SHORT))
+    try:
+        assert "virtual subject 1 grasps" in status and "expects 1 s shakes" in status
+        r = session(cli, tmp_path, port, SHORT)
+    finally:
+        code, final = stop_emulator(proc)
+    assert r.code == 0, r.err
+    summary, events = records(tmp_path)
+    assert summary["status"] == "complete" and summary["backend"] == "go1"
+    assert summary["pilot"] is True
+    performed = [e for e in events if e["type"] == "performed"]
+    # 3 training pairs + the optimized one + 2 validation pairs
+    assert len(performed) == 3 * 2 + 1 + 2 * 2
+    assert events[-1]["type"] == "completed"
+    csvs = sorted(p.name for p in (tmp_path / "g1" / "handshakes").iterdir())
+    assert csvs == sorted(Path(e["csv"]).name for e in performed)
+    import pandas as pd
+
+    for e in performed:
+        frame = pd.read_csv(tmp_path / "g1" / e["csv"], comment="#")
+        shaking = int((frame["state"] == "shaking").sum())
+        assert shaking == 1000  # 1.0 s at 1 kHz, grasp detected from tauEst over UDP
+        assert np.all(np.abs(frame[["tau_hip_nm", "tau_thigh_nm"]].to_numpy()) <= 23.7)
+        assert np.all(np.abs(frame["tau_calf_nm"].to_numpy()) <= 35.55)
+    # the emulator checked every command: none malformed, none beyond the limits
+    assert code == 130 and ", 0 rejected, 0 beyond limits," in final
+
+
+@pytest.mark.slow
+def test_session_completes_with_loss_and_jitter(cli, tmp_path, bench_config) -> None:
+    bench_config(0.25)
+    protocol = tmp_path / "tiny.yaml"  # the short protocol with one pair per phase
+    base = yaml.safe_load(SHORT.read_text())
+    base.update(base="chappuis2024", training={"pairs": 1}, validation={"pairs": 1})
+    protocol.write_text(yaml.safe_dump(base))
+    proc, port, _ = start_emulator(
+        "--subject-seed", "1", "--protocol", str(protocol), "--drop-rate", "0.2",
+        "--jitter-ms", "0.4",
+    )  # fmt: skip
+    try:
+        r = session(cli, tmp_path, port, protocol)
+    finally:
+        code, final = stop_emulator(proc)
+    assert r.code == 0, r.err
+    summary, events = records(tmp_path)
+    assert summary["status"] == "complete"
+    assert sum(e["type"] == "performed" for e in events) == 2 + 1 + 2
+    counts = dict(
+        (part.split()[1], int(part.split()[0]))
+        for part in final.split(": ", 1)[1].strip().split(", ")
+    )
+    assert counts["dropped"] > 0.15 * counts["commands"]  # 20 % of the answers never came
+    assert counts["rejected"] == 0 and counts["beyond"] == 0
+
+
+@pytest.mark.slow
+def test_silence_damps_within_the_watchdog_and_saves_interrupted(
+    cli, tmp_path, bench_config
+) -> None:
+    watchdog_s = 0.1
+    bench_config(watchdog_s)
+    silence_after = 3000  # answers: 3 s in, while the robot sits down
+    hand = VirtualSubject(1, load_protocol(SHORT).ranges).hand  # as `--subject-seed 1`
+    timing = HandTiming(shake_s=1.0, ready_s=0.5)
+    plant = RecordingPlant(
+        PyBulletPlant(
+            hand,
+            np.random.default_rng(1),
+            cue_quiet_s=timing.cue_quiet_s,
+            hand_hold_s=timing.hand_hold_s,
+        )
+    )
+    faults = Faults(silence_after=silence_after)
+    with Go1Emulator(plant, "127.0.0.1", 0, faults).start() as emu:
+        r = session(cli, tmp_path, emu.address[1], SHORT)
+        answered = emu.stats.answered
+    assert r.code == 1
+    assert r.err.strip().splitlines()[-1].startswith("quadshake: no valid LowState for")
+    assert answered == silence_after
+    after = plant.commands[silence_after:]
+    first_damping = next(i for i, c in enumerate(after) if c.motors[0].mode == MODE_DAMPING)
+    # at most one watchdog window of 1 kHz commands (plus the tick that notices) before damping
+    assert first_damping <= watchdog_s * 1000 + 2
+    assert all(c == damping_cmd() for c in after[first_damping:])
+    summary, events = records(tmp_path)
+    assert summary["status"] == "interrupted"
+    reason = [e["reason"] for e in events if e["type"] == "interrupted"]
+    assert len(reason) == 1 and "no valid LowState" in reason[0] and "damped" in reason[0]
