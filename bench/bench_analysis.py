@@ -97,9 +97,11 @@ def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
         t_start = time.perf_counter()
         data = load_sessions(root, include_pilot=True)
         t_metrics = time.perf_counter()
+        c_metrics = time.process_time()
         tables = study_tables(data.handshakes, data.subjects)
         write_tables(tables, report)
         t_tables = time.perf_counter()
+        c_tables = time.process_time()
         figures.belief_evolution(data.beliefs, report)
         figures.correlation_heatmap(
             correlation_matrix(data.handshakes, data.subjects), report / "correlation.png"
@@ -107,12 +109,15 @@ def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
         figures.satisfaction_bars(data.subjects, report / "satisfaction.png")
         figures.metric_distributions(data.handshakes, report / "metrics.png")
         t_end = time.perf_counter()
+        c_end = time.process_time()
         out["handshakes"] = float(len(data.handshakes))
         out["warnings"] = float(len(data.warnings))
         out["load + metrics"] = t_metrics - t_start
         out["tables"] = t_tables - t_metrics
         out["figures"] = t_end - t_tables
         out["total"] = t_end - t_start
+        out["tables + figures, CPU s"] = c_end - c_metrics
+        out["  of which figures, CPU s"] = c_end - c_tables
     return out
 
 
@@ -146,9 +151,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  {'total scaled to 825':26} {scaled:8.2f}   target {STUDY_TARGET_S:.0f} s")
     if "cpu ms / handshake" in study:
         cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-        idle = 825 * study["cpu ms / handshake"] / 1e3 / cores + study["tables"] + study["figures"]
+        cpu_ms = study["cpu ms / handshake"]
+        idle = 825 * cpu_ms / 1e3 / cores + study["tables + figures, CPU s"]
         print(
-            f"  {'825 on idle cores (est.)':26} {idle:8.2f}   = 825 × cpu / {cores} + tables + figures"
+            f"  {'825 on idle cores (est.)':26} {idle:8.2f}   = 825 × {cpu_ms:.1f} ms / {cores}"
+            " cores + tables & figures CPU"
         )
     print(f"load average at end {os.getloadavg()[0]:.2f}" if hasattr(os, "getloadavg") else "")
     return 0
