@@ -13,7 +13,7 @@ def rich_table(table):
     """An analysis Table (title, columns, rows of strings, notes) as a Rich table."""
     from rich.table import Table
 
-    rich = Table(title=table.title, caption="\n".join(table.notes) or None, caption_justify="left")
+    rich = Table(title=table.title)
     for column in table.columns:
         rich.add_column(column)
     for row in table.rows:
@@ -29,69 +29,37 @@ def analyze_folder(
     include_incomplete: bool = False,
     subjects: list[str] | None = None,
 ) -> None:
-    """Load the sessions, write the CSVs, tables (Markdown, LaTeX) and figures into out, and print
-    the tables."""
-    from quadshake_cli.analysis.loader import load_sessions
-    from quadshake_cli.analysis.report import study_tables, write_tables
+    """Analyse a sessions folder into out (CSVs, Markdown and LaTeX tables, figures) and print the
+    tables; warnings and left-out sessions are one line each on stderr."""
+    from quadshake_cli.analysis.pipeline import analyze
     from quadshake_cli.study.errors import StudyError
 
     if not Path(sessions_dir).is_dir():
         raise StudyError(f"no sessions folder {sessions_dir} (give --sessions-dir)")
-    data = load_sessions(
-        sessions_dir,
+    result = analyze(
+        Path(sessions_dir),
+        Path(out),
         include_pilot=include_pilot,
         include_incomplete=include_incomplete,
         subjects=subjects or None,
     )
-    for warning in data.warnings:
-        env.message(f"warning: {warning}")
-    for subject, why in data.left_out.items():
+    for warning in result.warnings:
+        if result.n_handshakes or not warning.startswith("no session to analyse"):
+            env.message(f"warning: {warning}")
+    for subject, why in result.left_out.items():
         env.message(f"left out: {subject} ({why})")
-    if data.handshakes is None or data.handshakes.empty:
+    if not result.n_handshakes:
         hint = "" if include_pilot else " (pilot / simulated sessions need --include-pilot)"
         raise StudyError(f"no session to analyse in {sessions_dir}{hint}")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    data.handshakes.to_csv(out / "handshakes.csv", index=False)
-    data.subjects.to_csv(out / "subjects.csv", index=False)
-    tables = study_tables(data.handshakes, data.subjects)
-    write_tables(tables, out)
     console = env.out()
-    for table in tables:
+    for table in result.tables:
         console.print(rich_table(table))
-    figures = write_figures(data, out)
+        for note in table.notes:
+            console.print(f"  {note}", markup=False, highlight=False, soft_wrap=True)
     env.message(
-        f"analysed {len(data.subjects)} subject(s), {len(data.handshakes)} handshakes: "
-        f"handshakes.csv, subjects.csv, tables.md/.tex and {len(figures)} figures in {out}"
+        f"analysed {result.n_subjects} subject(s), {result.n_handshakes} handshakes; "
+        f"{len(result.files)} files (CSVs, tables.md/.tex, figures) in {out}"
     )
-
-
-def write_figures(data, out: Path) -> list[Path]:
-    from quadshake_cli.analysis import figures
-    from quadshake_cli.analysis.correlation import correlation_matrix
-
-    paths = list(figures.belief_evolution(data.beliefs, out))
-    paths.append(
-        figures.correlation_heatmap(
-            correlation_matrix(data.handshakes, data.subjects), out / "correlation.png"
-        )
-    )
-    paths.append(figures.satisfaction_bars(data.subjects, out / "satisfaction.png"))
-    paths.append(figures.metric_distributions(data.handshakes, out / "metrics_by_category.png"))
-    for category in ("learning", "testing", "optimized"):
-        rows = data.handshakes[data.handshakes["category"] == category]
-        if len(rows):
-            import pandas as pd
-
-            frame = pd.read_csv(rows.iloc[0]["csv"])
-            paths.append(
-                figures.sample_handshake(
-                    frame,
-                    out / f"sample_{category}.png",
-                    title=f"{category}: {rows.iloc[0]['trial_id']}",
-                )
-            )
-    return paths
 
 
 def analyze(

@@ -1,0 +1,43 @@
+from pathlib import Path
+
+import numpy as np
+
+from quadshake_cli.analysis.synthetic_study import write_synthetic_study
+
+
+def test_analyze_turns_sessions_into_csvs_tables_and_figures(cli, tmp_path: Path):
+    sessions = tmp_path / "sessions"
+    write_synthetic_study(
+        sessions, 3, np.random.default_rng(0), training_pairs=3, validation_pairs=2
+    )
+    (sessions / "bad").mkdir()
+    (sessions / "bad" / "session.yaml").write_text("subject: [\n")
+    out = tmp_path / "report"
+    r = cli("analyze", "--sessions-dir", str(sessions), "--out", str(out), "--include-pilot")
+    assert r.code == 0, r.err
+    assert "analysed 3 subject(s), 33 handshakes" in r.err
+    assert any(
+        line.startswith("warning: ") and "bad/session.yaml" in line for line in r.err.splitlines()
+    )
+    for name in (
+        "handshakes.csv",
+        "subjects.csv",
+        "tables.md",
+        "tables.tex",
+        "correlation.png",
+        "satisfaction.png",
+        "beliefs_all.png",
+    ):
+        assert (out / name).is_file(), name
+    import pandas as pd
+
+    assert len(pd.read_csv(out / "handshakes.csv")) == 33
+    assert "Table II" in r.out or "Optimized" in r.out or "optimized" in r.out
+
+
+def test_analyze_without_sessions_is_one_clear_line(cli, tmp_path: Path):
+    r = cli("analyze", "--sessions-dir", str(tmp_path / "none"), "--out", str(tmp_path / "o"))
+    assert r.code == 1 and "no sessions folder" in r.err
+    (tmp_path / "empty").mkdir()
+    r = cli("analyze", "--sessions-dir", str(tmp_path / "empty"), "--out", str(tmp_path / "o"))
+    assert r.code == 1 and "no session to analyse" in r.err and len(r.err.strip().splitlines()) == 1
