@@ -26,7 +26,9 @@ def test_analyze_turns_sessions_into_csvs_tables_and_figures(cli, tmp_path: Path
         "tables.tex",
         "correlation.png",
         "satisfaction.png",
-        "beliefs_all.png",
+        "beliefs/beliefs_all.png",
+        "sample_1.png",
+        "metrics.png",
     ):
         assert (out / name).is_file(), name
     import pandas as pd
