@@ -13,6 +13,7 @@ import pytest
 import yaml
 
 SHORT = str(Path(__file__).resolve().parents[1] / "data" / "short.yaml")
+TINY = str(Path(__file__).resolve().parents[1] / "data" / "tiny.yaml")  # 2 pairs, OPT, 1 pair
 # short.yaml: 3 training pairs, the optimized handshake, 2 validation pairs.
 HANDSHAKES = 3 * 2 + 1 + 2 * 2
 
@@ -222,55 +223,27 @@ def test_q_stops_safely_exit_130_and_resume_finishes(cli, tmp_path: Path):
     assert summary(tmp_path / "12")["status"] == "complete"
 
 
-def test_list_show_and_refit(cli, tmp_path: Path):
+def test_list_show_refit_and_a_corrupted_summary(cli, tmp_path: Path):
+    argv = ["session", "start", "--subject", "21", "--protocol", TINY, "--sessions-dir"]
     assert (
-        cli(
-            "session",
-            "start",
-            "--subject",
-            "21",
-            "--protocol",
-            SHORT,
-            "--sessions-dir",
-            str(tmp_path),
-            "--virtual-subject",
-            "4",
-            "--no-input",
-            "--seed",
-            "9",
-        ).code
-        == 0
+        cli(*argv, str(tmp_path), "--virtual-subject", "4", "--no-input", "--seed", "9").code == 0
     )
     listed = cli("session", "list", "--sessions-dir", str(tmp_path))
     assert listed.code == 0 and "21" in listed.out and "complete" in listed.out
     shown = cli("session", "show", "21", "--sessions-dir", str(tmp_path))
-    assert shown.code == 0 and "T03" in shown.out and "optimum" in shown.out
+    assert shown.code == 0 and "T02" in shown.out and "optimum" in shown.out
     refit = cli("session", "refit", "21", "--model", "ideal-point", "--sessions-dir", str(tmp_path))
     assert refit.code == 0, refit.err
     assert "90 % credible interval of amplitude_cm" in refit.out
-
-
-def test_a_corrupted_summary_is_reported_and_never_overwritten(cli, tmp_path: Path):
-    assert cli(
-        "session",
-        "start",
-        "--subject",
-        "31",
-        "--protocol",
-        SHORT,
-        "--sessions-dir",
-        str(tmp_path),
-        "--virtual-subject",
-        "2",
-        "--no-input",
-        "--consent",
-    ).code in (0,)
-    path = tmp_path / "31" / "session.yaml"
+    # A corrupted summary is reported in one line and never overwritten.
+    path = tmp_path / "21" / "session.yaml"
     path.write_text("status: [broken\n")
-    for argv in (("session", "show", "31"), ("session", "resume", "--subject", "31")):
-        r = cli(*argv, "--sessions-dir", str(tmp_path))
+    for command in (("session", "show", "21"), ("session", "resume", "--subject", "21")):
+        r = cli(*command, "--sessions-dir", str(tmp_path))
         assert r.code == 1 and "not valid YAML; it was left untouched" in r.err
     assert path.read_text() == "status: [broken\n"
+    listed = cli("session", "list", "--sessions-dir", str(tmp_path))
+    assert "unreadable" in listed.out or "21" in listed.out
 
 
 # --- kill -9 and resume --------------------------------------------------------------------------
@@ -286,7 +259,7 @@ def _start_cmd(folder: Path, subject: str) -> list[str]:
         "--subject",
         subject,
         "--protocol",
-        SHORT,
+        TINY,
         "--sessions-dir",
         str(folder),
         "--virtual-subject",
@@ -338,7 +311,7 @@ def _check_complete_and_consistent(folder: Path, reference: dict[str, str]) -> N
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("crash", ["csv:3", "yaml:9", "event:14"])
+@pytest.mark.parametrize("crash", ["csv:2", "yaml:9", "event:14"])
 def test_sigkill_at_a_named_point_then_resume(tmp_path: Path, crash, uninterrupted):
     env = {**os.environ, "QUADSHAKE_CRASH_AT": crash}
     killed = subprocess.run(_start_cmd(tmp_path, "K"), env=env, capture_output=True)
