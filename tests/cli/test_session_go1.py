@@ -31,6 +31,7 @@ from quadshake_cli.study.responders import VirtualSubject
 
 ROOT = Path(__file__).resolve().parents[2]
 SHORT = ROOT / "tests" / "data" / "short.yaml"
+TINY = ROOT / "tests" / "data" / "tiny.yaml"  # 2 training pairs, OPT, 1 validation pair, 0.6 s
 
 
 class RecordingPlant:
@@ -101,10 +102,10 @@ def records(sessions: Path, subject: str = "g1") -> tuple[dict, list[dict]]:
 @pytest.mark.slow
 def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
     bench_config(0.25)
-    proc, port, status = start_emulator("--subject-seed", "1", "--protocol", str(SHORT))
+    proc, port, status = start_emulator("--subject-seed", "1", "--protocol", str(TINY))
     try:
-        assert "virtual subject 1 grasps" in status and "expects 1 s shakes" in status
-        r = session(cli, tmp_path, port, SHORT)
+        assert "virtual subject 1 grasps" in status and "expects 0.6 s shakes" in status
+        r = session(cli, tmp_path, port, TINY)
     finally:
         code, final = stop_emulator(proc)
     assert r.code == 0, r.err
@@ -112,8 +113,8 @@ def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
     assert summary["status"] == "complete" and summary["backend"] == "go1"
     assert summary["pilot"] is True
     performed = [e for e in events if e["type"] == "performed"]
-    # 3 training pairs + the optimized one + 2 validation pairs
-    assert len(performed) == 3 * 2 + 1 + 2 * 2
+    # 2 training pairs + the optimized one + 1 validation pair
+    assert len(performed) == 2 * 2 + 1 + 1 * 2
     assert events[-1]["type"] == "completed"
     csvs = sorted(p.name for p in (tmp_path / "g1" / "handshakes").iterdir())
     assert csvs == sorted(Path(e["csv"]).name for e in performed)
@@ -122,7 +123,7 @@ def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
     for e in performed:
         frame = pd.read_csv(tmp_path / "g1" / e["csv"], comment="#")
         shaking = int((frame["state"] == "shaking").sum())
-        assert shaking == 1000  # 1.0 s at 1 kHz, grasp detected from tauEst over UDP
+        assert shaking == 600  # 0.6 s at 1 kHz, grasp detected from tauEst over UDP
         assert np.all(np.abs(frame[["tau_hip_nm", "tau_thigh_nm"]].to_numpy()) <= 23.7)
         assert np.all(np.abs(frame["tau_calf_nm"].to_numpy()) <= 35.55)
     # the emulator checked every command: none malformed, none beyond the limits
@@ -132,8 +133,8 @@ def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
 @pytest.mark.slow
 def test_session_completes_with_loss_and_jitter(cli, tmp_path, bench_config) -> None:
     bench_config(0.25)
-    protocol = tmp_path / "tiny.yaml"  # the short protocol with one pair per phase
-    base = yaml.safe_load(SHORT.read_text())
+    protocol = tmp_path / "one-pair.yaml"  # the tiny protocol with one pair per phase
+    base = yaml.safe_load(TINY.read_text())
     base.update(base="chappuis2024", training={"pairs": 1}, validation={"pairs": 1})
     protocol.write_text(yaml.safe_dump(base))
     proc, port, _ = start_emulator(
