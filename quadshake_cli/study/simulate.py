@@ -65,7 +65,7 @@ def make_tasks(protocol, cohort, subjects: int, seed: int, sessions_dir: Path) -
 
 def run_subject(task: SubjectTask) -> dict:
     """Run one virtual subject's whole session on the simulator; return its summary."""
-    from quadshake_cli.hal.sim.robot import SimRobot
+    from quadshake_cli.study.backends import BackendOptions, robot_factory
     from quadshake_cli.study.protocol import protocol_from_mapping
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.responders import VirtualSubject
@@ -76,17 +76,7 @@ def run_subject(task: SubjectTask) -> dict:
     )
     subject = VirtualSubject.from_description(task.seed, task.description, protocol.ranges)
 
-    def make_robot():
-        return SimRobot(
-            controller=protocol.controller,
-            grasp=protocol.grasp,
-            return_s=protocol.return_s,
-            grasp_timeout_s=protocol.grasp_timeout_s,
-            hand=subject.hand,
-            rng=np.random.default_rng([task.seed, 0x51A]),
-            restore_between=True,
-        )
-
+    make_robot = robot_factory(protocol, BackendOptions("sim", hand=subject.hand, seed=task.seed))
     records = SessionRecords(Path(task.sessions_dir), task.subject)
     runner = SessionRunner(records, make_robot, subject)
     metadata = {
