@@ -24,6 +24,9 @@ NO_INPUT = typer.Option(False, "--no-input", help="Never prompt; fail if an answ
 GUI = typer.Option(False, "--gui", help="Open the PyBullet viewer (sim backend).")
 ROBOT_IP = typer.Option(None, "--robot-ip", help="The Go1's address (go1 backend; no default).")
 ROBOT_PORT = typer.Option(None, "--robot-port", help="The Go1's UDP port (go1 backend).")
+BENCH_CONFIG = typer.Option(
+    None, "--bench-config", help="A lab's Go1 settings YAML (limits, network; may name the robot)."
+)
 
 
 def _ask_line(env: Environment, prompt: str) -> str:
@@ -103,11 +106,17 @@ def _run(env: Environment, runner, records) -> None:
     )
 
 
-def _backend_options(backend, gui, robot_ip, robot_port, hand, seed):
+def _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_config=None):
     from quadshake_cli.study.backends import BackendOptions
 
     return BackendOptions(
-        backend=backend, gui=gui, robot_ip=robot_ip, robot_port=robot_port, hand=hand, seed=seed
+        backend=backend,
+        gui=gui,
+        robot_ip=robot_ip,
+        robot_port=robot_port,
+        hand=hand,
+        seed=seed,
+        bench_config=bench_config,
     )
 
 
@@ -135,6 +144,7 @@ def start(
     gui: bool = GUI,
     robot_ip: str = ROBOT_IP,
     robot_port: int = ROBOT_PORT,
+    bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Run a new subject's session: training pairs, the optimized handshake, validation pairs."""
     from quadshake_cli.study.backends import robot_factory
@@ -156,7 +166,8 @@ def start(
         from quadshake_cli.hal.sim.hand import HandParams
 
         hand = HandParams.sample(np.random.default_rng([seed, 0x4A1D]))
-    make_robot = robot_factory(p, _backend_options(backend, gui, robot_ip, robot_port, hand, seed))
+    options = _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_config)
+    make_robot = robot_factory(p, options)
     metadata = _metadata(env, group, age, operator, consent, no_input, virtual_subject is not None)
     if virtual_subject is not None:
         metadata["virtual_subject"] = responder.describe()
@@ -179,6 +190,7 @@ def resume(
     gui: bool = GUI,
     robot_ip: str = ROBOT_IP,
     robot_port: int = ROBOT_PORT,
+    bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Continue an interrupted session at its first unanswered trial (the robot is prepared again)."""
     from quadshake_cli.study.backends import robot_factory
@@ -200,7 +212,10 @@ def resume(
         hand = HandParams.sample(np.random.default_rng([runner.session.seed, 0x4A1D]))
     runner.responder = responder
     runner.make_robot = robot_factory(
-        p, _backend_options(backend, gui, robot_ip, robot_port, hand, runner.session.seed)
+        p,
+        _backend_options(
+            backend, gui, robot_ip, robot_port, hand, runner.session.seed, bench_config
+        ),
     )
     answered = sum(runner.session.summary()["answers"].values())
     env.message(f"subject {subject}: resuming after {answered} answers, records in {records.path}")
