@@ -13,7 +13,10 @@ they agree bit for bit with each other and with the textbook row scan:
 - ``"numpy"``: one vectorized numpy step per anti-diagonal, used when no compiler is available.
 
 The path length |P| (cells on the optimal path, for the mean deviation D/|P|) follows the optimal
-predecessor of every cell, choosing among equal costs in the order diagonal, (i−1, j), (i, j−1).
+predecessor of every cell, choosing among equal costs in the order diagonal, (i−1, j), (i, j−1):
+the diagonal unless (i−1, j) is strictly cheaper, then (i, j−1) if strictly cheaper than that. Both
+backends apply this rule: numpy carries a length per cell, the C kernel records the two comparisons
+of every cell (2 bits) and walks the optimal path back, which makes |P| cost ~1.2× D alone.
 """
 
 from __future__ import annotations
@@ -64,10 +67,13 @@ def _compiler() -> str | None:
     return None
 
 
-def _compile(compiler: str, directory: Path) -> Path | None:
-    """Build the kernel into ``directory``; try with CPU-specific clones first, then without."""
+def _compile(
+    compiler: str, directory: Path, variants: tuple[tuple[str, ...], ...] = ((), ("-DQS_NO_SIMD",))
+) -> Path | None:
+    """Build the kernel into ``directory``: the first of ``variants`` (extra compiler flags) that
+    compiles; by default with the AVX2 loops, then with the portable loops only."""
     source = _SOURCE.read_bytes()
-    for extra in ((), ("-DQS_NO_CLONES",)):
+    for extra in variants:
         flags = (*_BASE_FLAGS, *extra)
         key = hashlib.sha256(
             source + "\0".join((compiler, platform.machine(), *flags)).encode()
@@ -96,24 +102,28 @@ def _compile(compiler: str, directory: Path) -> Path | None:
     return None
 
 
+def _bind(path: Path):
+    """(the ctypes entry point of the kernel at path, whether it runs its AVX2 loops here)."""
+    lib = ctypes.CDLL(str(path))
+    fn = lib.qs_dtw
+    dbl_p = ctypes.POINTER(ctypes.c_double)
+    fn.argtypes = [dbl_p, ctypes.c_long, dbl_p, ctypes.c_long, ctypes.c_int, dbl_p, dbl_p]
+    fn.restype = ctypes.c_int
+    lib.qs_dtw_simd.restype = ctypes.c_int
+    return fn, bool(lib.qs_dtw_simd())
+
+
 @functools.cache
 def _load(directory: str):
-    """The ctypes entry point of the kernel, or None (memoized per cache directory)."""
+    """_bind of the kernel built in directory, or None (memoized per cache directory)."""
     compiler = _compiler()
     if compiler is None:
         return None
     try:
         path = _compile(compiler, Path(directory))
-        if path is None:
-            return None
-        lib = ctypes.CDLL(str(path))
-    except OSError:
+        return None if path is None else _bind(path)
+    except (OSError, AttributeError):
         return None
-    fn = lib.qs_dtw
-    dbl_p = ctypes.POINTER(ctypes.c_double)
-    fn.argtypes = [dbl_p, ctypes.c_long, dbl_p, ctypes.c_long, ctypes.c_int, dbl_p, dbl_p]
-    fn.restype = ctypes.c_int
-    return fn
 
 
 def kernel_available() -> bool:
@@ -121,10 +131,15 @@ def kernel_available() -> bool:
     return _load(str(cache_dir())) is not None
 
 
-def _dtw_c(x: np.ndarray, y: np.ndarray, with_length: bool) -> tuple[float, float]:
-    fn = _load(str(cache_dir()))
-    if fn is None:
-        raise KernelUnavailable("no working C compiler: the compiled DTW kernel is unavailable")
+def kernel_simd() -> bool:
+    """True when the compiled kernel runs its AVX2 loops on this CPU (False: portable loops, or
+    no kernel)."""
+    loaded = _load(str(cache_dir()))
+    return loaded is not None and loaded[1]
+
+
+def _call(fn, x: np.ndarray, y: np.ndarray, with_length: bool) -> tuple[float, float]:
+    """(D, |P| or NaN) from a bound kernel entry point; x, y contiguous float64."""
     dbl_p = ctypes.POINTER(ctypes.c_double)
     cost, length = ctypes.c_double(), ctypes.c_double()
     status = fn(
@@ -139,6 +154,13 @@ def _dtw_c(x: np.ndarray, y: np.ndarray, with_length: bool) -> tuple[float, floa
     if status != 0:
         raise MemoryError(f"DTW kernel failed with status {status}")
     return cost.value, length.value
+
+
+def _dtw_c(x: np.ndarray, y: np.ndarray, with_length: bool) -> tuple[float, float]:
+    loaded = _load(str(cache_dir()))
+    if loaded is None:
+        raise KernelUnavailable("no working C compiler: the compiled DTW kernel is unavailable")
+    return _call(loaded[0], x, y, with_length)
 
 
 def _dtw_numpy(x: np.ndarray, y: np.ndarray, with_length: bool) -> tuple[float, float]:

@@ -82,9 +82,10 @@ def test_cost_is_minimum_over_every_path_and_length_is_an_optimal_one(backend):
 
 
 def test_strips_longer_than_one_block_agree_with_brute_force(backend):
-    # the C kernel works in strips of 256 rows; 600 × 300 crosses two strip boundaries
+    # the C kernel works in strips of 512 rows; 1030 × 130 crosses two strip boundaries and
+    # leaves a last strip of 6 rows
     rng = np.random.default_rng(11)
-    x, y = rng.standard_normal(600).cumsum(), rng.standard_normal(300).cumsum()
+    x, y = rng.standard_normal(1030).cumsum(), rng.standard_normal(130).cumsum()
     expected = brute_force(x, y)
     cost, length = D.dtw_with_length(x, y, backend=backend)
     assert cost == pytest.approx(expected[0], rel=1e-12)
@@ -99,6 +100,47 @@ def test_compiled_and_numpy_paths_agree_bit_for_bit_on_handshake_length_signals(
     x = 0.035 * np.sin(2 * np.pi * 1.53 * t)
     y = 0.04 * np.sin(2 * np.pi * 1.6 * t - 0.4) + 0.001 * rng.standard_normal(3000)
     assert D.dtw_with_length(x, y, backend="c") == D.dtw_with_length(x, y, backend="numpy")
+
+
+def test_tie_rule_on_inputs_full_of_equal_costs(backend):
+    # small integers and a constant signal (a passive handshake's intended trajectory) make most
+    # predecessors tie: |P| is then decided by the tie rule alone (diagonal, (i-1, j), (i, j-1))
+    rng = np.random.default_rng(13)
+    cases = [
+        (rng.integers(0, 2, 530).astype(float), rng.integers(0, 3, 90).astype(float)),
+        (np.zeros(70), rng.integers(0, 3, 600).astype(float)),
+        (np.zeros(515), np.zeros(40)),
+        (np.ones(3), np.ones(600)),
+    ]
+    for x, y in cases:
+        assert D.dtw_with_length(x, y, backend=backend) == brute_force(x, y)
+    assert D.dtw_with_length(np.zeros(515), np.zeros(40), backend=backend) == (0.0, 515)
+
+
+def _portable_kernel(tmp_path):
+    """The kernel built without its AVX2 loops (what a non-x86 machine runs)."""
+    if D._compiler() is None:
+        pytest.skip("no C compiler on this machine")
+    path = D._compile(D._compiler(), tmp_path, variants=(("-DQS_NO_SIMD",),))
+    fn, simd = D._bind(path)
+    assert not simd
+    return fn
+
+
+def test_portable_loops_agree_bit_for_bit_with_the_default_build(tmp_path):
+    if not D.kernel_available():
+        pytest.skip("no C compiler on this machine")
+    portable = _portable_kernel(tmp_path)
+    rng = np.random.default_rng(17)
+    for n, m in ((1, 1), (1, 9), (9, 1), (37, 513), (700, 650)):
+        for x, y in (
+            (rng.standard_normal(n).cumsum(), rng.standard_normal(m).cumsum()),
+            (rng.integers(0, 3, n).astype(float), rng.integers(0, 3, m).astype(float)),
+        ):
+            expected = D.dtw_with_length(x, y, backend="c")
+            cost, length = D._call(portable, x, y, True)
+            assert (cost, int(length)) == expected
+            assert D._call(portable, x, y, False)[0] == expected[0]
 
 
 def test_anti_phase_costs_more_than_in_phase(backend):
