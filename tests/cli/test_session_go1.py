@@ -101,7 +101,9 @@ def records(sessions: Path, subject: str = "g1") -> tuple[dict, list[dict]]:
 
 @pytest.mark.slow
 def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
-    bench_config(0.25)
+    bench_config(
+        1.0
+    )  # generous: a loaded CI machine stalls processes; the watchdog is tested apart
     proc, port, status = start_emulator("--subject-seed", "1", "--protocol", str(TINY))
     try:
         assert "virtual subject 1 grasps" in status and "expects 0.6 s shakes" in status
@@ -132,7 +134,9 @@ def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
 
 @pytest.mark.slow
 def test_session_completes_with_loss_and_jitter(cli, tmp_path, bench_config) -> None:
-    bench_config(0.25)
+    bench_config(
+        1.0
+    )  # generous: a loaded CI machine stalls processes; the watchdog is tested apart
     protocol = tmp_path / "one-pair.yaml"  # the tiny protocol with one pair per phase
     base = yaml.safe_load(TINY.read_text())
     base.update(base="chappuis2024", training={"pairs": 1}, validation={"pairs": 1})
