@@ -4,7 +4,7 @@ The virtual subject's hand lives in the emulator (`robot emulate --subject-seed 
 `--virtual-subject N`); it reaches and lets go on the protocol's timing (`--protocol`).
 
 The machine these tests run on is shared by other suites (load 3–4 on 2 cores): scheduling stalls
-of 20–30 ms happen, so the whole-session tests give Go1Robot a bench config with a 0.25 s watchdog
+of 20–250 ms happen, so the whole-session tests give Go1Robot a bench config with a 1 s watchdog
 (the 20 ms default is what robots/go1.yaml ships, and what test_emulator.py checks tightly).
 """
 
