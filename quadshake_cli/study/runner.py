@@ -23,7 +23,14 @@ from quadshake_cli.study.learner import StudyLearner
 from quadshake_cli.study.protocol import Protocol as StudyProtocol
 from quadshake_cli.study.protocol import protocol_from_mapping
 from quadshake_cli.study.records import SessionRecords
-from quadshake_cli.study.responders import COMMAND_KEYS, PAIR_KEYS, RATING_KEYS, Question, Responder
+from quadshake_cli.study.responders import (
+    COMMAND_KEYS,
+    PAIR_KEYS,
+    RATING_KEYS,
+    Question,
+    Responder,
+    VirtualSubject,
+)
 from quadshake_cli.study.session import (
     OPTIMIZED_ID,
     Session,
@@ -434,11 +441,15 @@ class SessionRunner:
             }
             self._show(robot_state=labels.get(state, state))
 
+        timeouts = 0
         while True:
             try:
                 recording = robot.perform(handshake, on_state=on_state)
                 break
             except GraspTimeout as exc:
+                timeouts += 1
+                if isinstance(self.responder, VirtualSubject) and timeouts >= 3:
+                    raise  # nobody is there to try again: a simulated hand that never grasps
                 self._show(message=f"{exc} — [any key] try again, [q] stop")
                 key = self.responder.respond(Question("pause", trial.id, trial.phase, {}))
                 if key == "q":
