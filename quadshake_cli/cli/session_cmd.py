@@ -98,11 +98,14 @@ def _run(env: Environment, runner, records) -> None:
     with SessionScreen(env.err()) as screen:
         runner.view = screen
         session = runner.run()
+    from quadshake_cli.study.session import handshake_from
+
     s = session.summary()
+    optimum = handshake_from(s["optimum"]["handshake"]).label() if s["optimum"] else "—"
+    v = s["validation"]
     env.data(
-        f"subject {s['subject']}: {s['status']}; optimum {s['optimum']['handshake'] if s['optimum'] else '—'}; "
-        f"rating {s['rating']}; validation {s['validation']['optimized_wins']}/{s['validation']['pairs']} "
-        f"won by the optimum; records in {records.path}"
+        f"subject {s['subject']}: {s['status']}; optimum {optimum}; rating {s['rating']}; "
+        f"validation {v['optimized_wins']}/{v['pairs']} won by the optimum; records in {records.path}"
     )
 
 
