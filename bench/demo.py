@@ -1,5 +1,6 @@
-"""`make demo`: a whole session on the simulator with a virtual subject, unattended, then its records
-and their analysis — the main job, end to end, in a temporary folder.
+"""`make demo`: one simulated handshake, a whole session of the paper's protocol on the simulator
+with a virtual subject (unattended), its records, a refit, then a short in-silico study of 5
+virtual subjects and its report — the main job, end to end, in a temporary folder.
 
 Usage: python bench/demo.py --dir TMPDIR
 """
@@ -16,13 +17,6 @@ from pathlib import Path
 def quadshake(*args: str, check: bool = True) -> int:
     print(f"\n$ quadshake {' '.join(args)}", flush=True)
     return subprocess.run([sys.executable, "-m", "quadshake_cli", *args], check=check).returncode
-
-
-def has_command(*words: str) -> bool:
-    probe = subprocess.run(
-        [sys.executable, "-m", "quadshake_cli", *words, "--help"], capture_output=True
-    )
-    return probe.returncode == 0
 
 
 def main() -> None:
@@ -51,18 +45,11 @@ def main() -> None:
     quadshake(
         "session", "refit", "demo01", "--model", "ideal-point", "--sessions-dir", str(sessions)
     )
-    if has_command("simulate"):
-        quadshake("simulate", "--subjects", "5", "--out", str(root / "study"), "--seed", "1")
-    elif quadshake(
-        "analyze",
-        "--sessions-dir",
-        str(sessions),
-        "--out",
-        str(root / "report"),
-        "--include-pilot",
-        check=False,
-    ):
-        print("(analysis not available in this build yet)")
+    # A short in-silico study: 5 virtual subjects on the pilot protocol, then its report.
+    quadshake(
+        "simulate", "--subjects", "5", "--protocol", "pilot", "--out", str(root / "study"),
+        "--seed", "1",
+    )  # fmt: skip
     print(f"\ndemo finished in {time.perf_counter() - start:.0f} s; records in {root}")
 
 
