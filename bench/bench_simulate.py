@@ -20,7 +20,7 @@ from quadshake_cli.study.simulate import make_tasks, run_tasks
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true")
-    parser.add_argument("--subjects", type=int, default=4)
+    parser.add_argument("--subjects", type=int, default=2)
     args = parser.parse_args()
     name = "chappuis2024"
     if args.quick:
