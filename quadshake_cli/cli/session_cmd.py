@@ -157,9 +157,7 @@ def start(
 
     env = env_of(ctx)
     p = load_protocol(protocol)
-    records = SessionRecords(sessions_dir, subject)
-    if records.path.exists():
-        records.create()  # raises SessionExists with the resume hint
+    records = SessionRecords(sessions_dir, subject).ensure_new()  # before any question is asked
     seed = secrets.randbelow(2**31) if seed is None else seed
     responder = _responder(env, virtual_subject, no_input, p)
     hand = getattr(responder, "hand", None) if backend == "sim" else None

@@ -75,17 +75,26 @@ class SessionRecords:
         self.crash = CrashPoints(os.environ.get("QUADSHAKE_CRASH_AT"))
 
     # --- creation and opening ---------------------------------------------------------------
+    def _exists(self) -> SessionExists:
+        return SessionExists(
+            f"subject {self.subject} already has records in {self.path}; "
+            f"continue it with `quadshake session resume --subject {self.subject}` "
+            "or choose another subject ID"
+        )
+
+    def ensure_new(self) -> SessionRecords:
+        """Refuse (SessionExists) early if the subject already has a folder."""
+        if self.path.exists():
+            raise self._exists()
+        return self
+
     def create(self) -> SessionRecords:
         """Make the subject's folder; refuse (SessionExists) if it is already there."""
         self.root.mkdir(parents=True, exist_ok=True)
         try:
             self.path.mkdir()
         except FileExistsError:
-            raise SessionExists(
-                f"subject {self.subject} already has records in {self.path}; "
-                f"continue it with `quadshake session resume --subject {self.subject}` "
-                "or choose another subject ID"
-            ) from None
+            raise self._exists() from None
         (self.path / HANDSHAKES_DIR).mkdir()
         _fsync_dir(self.root)
         return self
