@@ -126,12 +126,11 @@ def compare(
     from quadshake_cli.cli.render import comparison_table
     from quadshake_cli.study.cohort import load_cohort
     from quadshake_cli.study.compare import summarize
-    from quadshake_cli.study.errors import StudyError
     from quadshake_cli.study.protocol import load_protocol
     from quadshake_cli.study.simulate import study_figures
 
     if len(protocols) < 2:
-        raise StudyError("compare needs at least two protocols")
+        raise typer.BadParameter("give at least two protocols to compare", param_hint="PROTOCOLS")
     env = env_of(ctx)
     loaded = [load_protocol(p) for p in protocols]  # all validated before anything runs
     c = load_cohort(cohort)
