@@ -77,10 +77,10 @@ def _cpu_per_handshake(root: Path, sample: int = 40) -> dict[str, float]:
 
 
 def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
-    from quadshake_cli.analysis import figures
-    from quadshake_cli.analysis.correlation import correlation_matrix
-    from quadshake_cli.analysis.loader import load_sessions
-    from quadshake_cli.analysis.report import study_tables, write_tables
+    """pipeline.analyze (what `quadshake analyze` runs) on a synthetic study, timed by phase."""
+    import resource
+
+    from quadshake_cli.analysis.pipeline import analyze
     from quadshake_cli.analysis.synthetic_study import write_synthetic_study
 
     out: dict[str, float] = {}
@@ -92,32 +92,23 @@ def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
             out["synthesize (not counted)"] = time.perf_counter() - t0
         else:
             root = sessions
-        report = Path(tmp) / "report"
         out.update(_cpu_per_handshake(root))
+        timings: dict[str, float] = {}
+        cpu0 = time.process_time()
+        kids0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t_start = time.perf_counter()
-        data = load_sessions(root, include_pilot=True)
-        t_metrics = time.perf_counter()
-        c_metrics = time.process_time()
-        tables = study_tables(data.handshakes, data.subjects)
-        write_tables(tables, report)
-        t_tables = time.perf_counter()
-        c_tables = time.process_time()
-        figures.belief_evolution(data.beliefs, report)
-        figures.correlation_heatmap(
-            correlation_matrix(data.handshakes, data.subjects), report / "correlation.png"
-        )
-        figures.satisfaction_bars(data.subjects, report / "satisfaction.png")
-        figures.metric_distributions(data.handshakes, report / "metrics.png")
-        t_end = time.perf_counter()
-        c_end = time.process_time()
-        out["handshakes"] = float(len(data.handshakes))
-        out["warnings"] = float(len(data.warnings))
-        out["load + metrics"] = t_metrics - t_start
-        out["tables"] = t_tables - t_metrics
-        out["figures"] = t_end - t_tables
-        out["total"] = t_end - t_start
-        out["tables + figures, CPU s"] = c_end - c_metrics
-        out["  of which figures, CPU s"] = c_end - c_tables
+        result = analyze(root, Path(tmp) / "report", include_pilot=True, timings=timings)
+        total = time.perf_counter() - t_start
+        kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+        out["handshakes"] = float(result.n_handshakes)
+        out["warnings"] = float(len(result.warnings))
+        out["files written"] = float(len(result.files))
+        out["PNG figures"] = float(sum(1 for f in result.files if f.suffix == ".png"))
+        for key in ("load + metrics", "  of which belief figures", "csv", "tables", "figures"):
+            out[key] = timings.get(key.strip().removeprefix("of which "), float("nan"))
+        out["total (analyze)"] = total
+        out["CPU s, main process"] = time.process_time() - cpu0
+        out["CPU s, workers"] = (kids.ru_utime + kids.ru_stime) - (kids0.ru_utime + kids0.ru_stime)
     return out
 
 
@@ -142,21 +133,25 @@ def main(argv: list[str] | None = None) -> int:
     print()
     study = bench_study(args.quick, args.sessions)
     n = int(study.pop("handshakes"))
-    print(f"Study analysis, {n} handshakes (wall s)")
+    print(f"Study analysis, {n} handshakes (wall s unless said)")
+    for key in ("synthesize (not counted)", "cpu ms / handshake", "  of which read + DTW"):
+        if key in study:
+            print(f"  {key:26} {study.pop(key):8.2f}")
     for key, value in study.items():
-        print(f"  {key:26} {value:8.2f}")
-    per = 1e3 * study["load + metrics"] / max(n, 1)
-    scaled = study["total"] * 825 / max(n, 1)
-    print(f"  {'per handshake (ms, wall)':26} {per:8.2f}")
-    print(f"  {'total scaled to 825':26} {scaled:8.2f}   target {STUDY_TARGET_S:.0f} s")
-    if "cpu ms / handshake" in study:
-        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-        cpu_ms = study["cpu ms / handshake"]
-        idle = 825 * cpu_ms / 1e3 / cores + study["tables + figures, CPU s"]
-        print(
-            f"  {'825 on idle cores (est.)':26} {idle:8.2f}   = 825 × {cpu_ms:.1f} ms / {cores}"
-            " cores + tables & figures CPU"
-        )
+        print(f"  {key:26} {value:8.2f}" if value % 1 else f"  {key:26} {value:8.0f}")
+    total = study["total (analyze)"]
+    scaled = total * 825 / max(n, 1)
+    verdict = "meets" if scaled <= STUDY_TARGET_S else "MISSES"
+    print(
+        f"  {'825 handshakes, wall s':26} {scaled:8.2f}   target {STUDY_TARGET_S:.0f} s: {verdict}"
+        + ("" if n == 825 else f" (scaled from {n})")
+    )
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    cpu = study["CPU s, main process"] + study["CPU s, workers"]
+    print(
+        f"  {'  on idle cores (est.)':26} {cpu * 825 / max(n, 1) / cores:8.2f}   = CPU s of"
+        f" main + workers / {cores} cores (a floor: wall under load is higher)"
+    )
     print(f"load average at end {os.getloadavg()[0]:.2f}" if hasattr(os, "getloadavg") else "")
     return 0
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,10 +34,6 @@ def _run(job: Job, fs: float | None) -> Outcome:
         return Outcome(job.path, None, str(exc))
 
 
-def _run_star(args: tuple[Job, float | None]) -> Outcome:
-    return _run(*args)
-
-
 def default_workers() -> int:
     """One worker per available CPU."""
     try:
@@ -46,21 +42,42 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def _run_chunk(jobs: Sequence[Job], fs: float | None) -> list[Outcome]:
+    return [_run(job, fs) for job in jobs]
+
+
 def analyse_files(
-    jobs: Sequence[Job], fs: float | None = None, workers: int | None = None
+    jobs: Sequence[Job],
+    fs: float | None = None,
+    workers: int | None = None,
+    while_waiting: Callable[[], None] | None = None,
 ) -> list[Outcome]:
     """Outcomes in the order of ``jobs``; workers = 1 runs in this process (no pool).
 
-    fs: sampling rate in Hz, None to infer it per file from t_s.
+    fs: sampling rate in Hz, None to infer it per file from t_s. while_waiting: called in this
+    process once the work is handed to the workers (before it, with workers = 1), to overlap
+    other work (figures that need no metrics) with the metrics.
     """
     workers = default_workers() if workers is None else max(1, int(workers))
     if workers == 1 or len(jobs) < 2:
+        if while_waiting is not None:
+            while_waiting()
         return [_run(job, fs) for job in jobs]
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
     from quadshake_cli.analysis.dtw import kernel_available
 
     kernel_available()  # build the kernel once here, not in every worker at the same time
-    chunk = max(1, len(jobs) // (8 * workers))
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(_run_star, [(job, fs) for job in jobs], chunksize=chunk))
+    # ~4 chunks per worker: few round trips, and the last chunks are short enough to balance
+    size = max(1, -(-len(jobs) // (4 * workers)))
+    chunks = [jobs[i : i + size] for i in range(0, len(jobs), size)]
+    # fork (where available) starts a worker in ~10 ms with numpy and the kernel already loaded;
+    # spawn re-imports everything in every worker (~0.5 s CPU each)
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("fork" if "fork" in methods else None)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        futures = [pool.submit(_run_chunk, chunk, fs) for chunk in chunks]
+        if while_waiting is not None:
+            while_waiting()
+        return [outcome for future in futures for outcome in future.result()]

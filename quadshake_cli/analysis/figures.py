@@ -37,6 +37,28 @@ def _belief_array(trials: Sequence[Mapping[str, float]]) -> np.ndarray:
     return np.array([[float(t[p]) for p in s.PARAMETERS] for t in trials], dtype=float)
 
 
+def _common_limits(arrays: Mapping[str, np.ndarray]) -> tuple[tuple[float, float], list]:
+    """x limits (trials) and per-parameter y limits covering every subject, with 5 % margins."""
+    stacked = np.vstack(list(arrays.values()))
+    n_max = max(a.shape[0] for a in arrays.values())
+    ylims = []
+    for i in range(stacked.shape[1]):
+        col = stacked[:, i][np.isfinite(stacked[:, i])]
+        lo, hi = (float(col.min()), float(col.max())) if col.size else (0.0, 1.0)
+        pad = 0.05 * (hi - lo) if hi > lo else max(0.05 * abs(hi), 0.5)
+        ylims.append((lo - pad, hi + pad))
+    return (-0.5, n_max - 0.5), ylims
+
+
+def _write_rgba(canvas, path: Path) -> Path:
+    """The canvas's current pixels as a PNG (what savefig writes, without redrawing)."""
+    import matplotlib.image as mpimg
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    mpimg.imsave(path, np.asarray(canvas.buffer_rgba()), pil_kwargs={"compress_level": 1})
+    return path
+
+
 def belief_evolution(
     beliefs: Mapping[str, Sequence[Mapping[str, float]]], out_dir: Path, prefix: str = "beliefs"
 ) -> list[Path]:
@@ -44,28 +66,35 @@ def belief_evolution(
 
     beliefs: subject → list over trials 0..n of {"amplitude_cm", "frequency_hz", "stiffness"}
     (physical units). Writes ``{prefix}_{subject}.png`` per subject and ``{prefix}_all.png``.
+    Every per-subject figure has the axes of the overlay (limits covering all subjects), so
+    subjects compare at a glance; that also lets the axes be drawn once and only each subject's
+    lines and title be drawn on a copy of them (~6× faster than a full redraw per subject).
     """
     plt = _pyplot()
     out_dir = Path(out_dir)
     paths: list[Path] = []
     arrays = {sid: _belief_array(trials) for sid, trials in beliefs.items() if len(trials)}
-    if arrays:  # one figure redrawn per subject: creating a figure costs more than drawing it
-        fig, axes = plt.subplots(3, 1, figsize=(5, 6), sharex=True)
+    xlim, ylims = _common_limits(arrays) if arrays else (None, None)
+    if arrays:
+        fig, axes = plt.subplots(3, 1, figsize=(5, 6), sharex=True, dpi=80)
         fig.subplots_adjust(left=0.17, right=0.97, top=0.94, bottom=0.08, hspace=0.12)
-        lines = [ax.plot([], [], marker="o")[0] for ax in axes]
-        for ax, param in zip(axes, s.PARAMETERS, strict=True):
+        lines = [ax.plot([], [], marker="o", animated=True)[0] for ax in axes]
+        for ax, param, ylim in zip(axes, s.PARAMETERS, ylims, strict=True):
             ax.set_ylabel(s.PARAMETER_LABELS[param])
+            ax.set_xlim(*xlim)
+            ax.set_ylim(*ylim)
         axes[-1].set_xlabel("Trial")
+        title = axes[0].set_title(" ", animated=True)
+        fig.canvas.draw()  # everything but the animated lines and title
+        background = fig.canvas.copy_from_bbox(fig.bbox)
         for sid, arr in arrays.items():
+            fig.canvas.restore_region(background)
             for i, line in enumerate(lines):
                 line.set_data(np.arange(arr.shape[0]), arr[:, i])
-                axes[i].relim()
-                axes[i].autoscale_view()
-            axes[0].set_title(f"Belief evolution — subject {sid}")
-            path = out_dir / f"{prefix}_{sid}.png"
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fig.savefig(path, dpi=80, pil_kwargs={"compress_level": 1})
-            paths.append(path)
+                axes[i].draw_artist(line)
+            title.set_text(f"Belief evolution — subject {sid}")
+            axes[0].draw_artist(title)
+            paths.append(_write_rgba(fig.canvas, out_dir / f"{prefix}_{sid}.png"))
         plt.close(fig)
     fig, axes = plt.subplots(3, 1, figsize=(6, 7), sharex=True)
     fig.subplots_adjust(left=0.15, right=0.97, top=0.95, bottom=0.07, hspace=0.12)
@@ -74,6 +103,10 @@ def belief_evolution(
             axes[i].plot(np.arange(arr.shape[0]), arr[:, i], marker=".", label=sid)
     for i, param in enumerate(s.PARAMETERS):
         axes[i].set_ylabel(s.PARAMETER_LABELS[param])
+        if ylims:
+            axes[i].set_ylim(*ylims[i])
+    if xlim:
+        axes[-1].set_xlim(*xlim)
     axes[-1].set_xlabel("Trial")
     axes[0].set_title("Belief evolution — all subjects")
     if 0 < len(arrays) <= 12:

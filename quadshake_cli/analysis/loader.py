@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -138,8 +139,9 @@ def session_rows(summary: dict, folder: Path) -> tuple[list[dict], dict, list[di
 def _read_summary(path: Path) -> dict:
     import yaml
 
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml: ~8× faster where present
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        data = yaml.load(path.read_text(encoding="utf-8"), Loader=loader)
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
         raise MalformedSession(f"cannot read it ({type(exc).__name__})") from None
     if not isinstance(data, dict) or "subject" not in data:
@@ -154,11 +156,14 @@ def load_sessions(
     include_incomplete: bool = False,
     subjects: list[str] | None = None,
     workers: int | None = None,
+    while_computing: Callable[[StudyData], None] | None = None,
 ) -> StudyData:
     """Every session under sessions_dir with the metrics of every handshake it recorded.
 
     By default only complete, non-pilot, non-simulated sessions are analysed; the others are listed
     in ``left_out``. subjects: only these IDs. workers: processes for the metrics (None: one per CPU).
+    while_computing: called with the StudyData whose ``beliefs``, ``left_out`` and ``warnings`` are
+    filled (``handshakes`` / ``subjects`` still None) while the workers compute the metrics.
     """
     import pandas as pd
 
@@ -187,7 +192,9 @@ def load_sessions(
         subject_rows.append(subject_row)
         data.beliefs[str(summary["subject"])] = beliefs
     outcomes = analyse_files(
-        [Job(Path(r["csv"]), bool(r["is_passive"])) for r in rows], workers=workers
+        [Job(Path(r["csv"]), bool(r["is_passive"])) for r in rows],
+        workers=workers,
+        while_waiting=None if while_computing is None else lambda: while_computing(data),
     )
     for row, outcome in zip(rows, outcomes, strict=True):
         if outcome.metrics is None:

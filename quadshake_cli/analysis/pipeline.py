@@ -7,6 +7,7 @@ nothing here prints.
 from __future__ import annotations
 
 import os
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -59,15 +60,23 @@ def sample_handshakes(handshakes, n: int = 3) -> list[tuple[str, object]]:
     return out[:n]
 
 
-def write_figures(data, out_dir: Path, samples: int = 3) -> list[Path]:
-    """Belief evolution, sample handshakes, correlation heatmap, satisfaction, distributions."""
+def write_belief_figures(data, out_dir: Path) -> list[Path]:
+    """Belief evolution per subject and overlaid (needs no metrics: drawn while they compute)."""
+    from quadshake_cli.analysis import figures
+
+    return list(figures.belief_evolution(data.beliefs, Path(out_dir) / "beliefs"))
+
+
+def write_figures(data, out_dir: Path, samples: int = 3, beliefs: bool = True) -> list[Path]:
+    """Belief evolution (unless beliefs=False), sample handshakes, correlation heatmap,
+    satisfaction, distributions."""
     import pandas as pd
 
     from quadshake_cli.analysis import figures
     from quadshake_cli.analysis.correlation import correlation_matrix, labels
 
     out_dir = Path(out_dir)
-    paths = list(figures.belief_evolution(data.beliefs, out_dir / "beliefs"))
+    paths = write_belief_figures(data, out_dir) if beliefs else []
     for n, (label, row) in enumerate(sample_handshakes(data.handshakes, samples), start=1):
         frame = pd.read_csv(row["csv"])
         title = (
@@ -93,21 +102,40 @@ def analyze(
     subjects: list[str] | None = None,
     workers: int | None = None,
     figures: bool = True,
+    timings: dict[str, float] | None = None,
 ) -> AnalysisResult:
     """Load the sessions, compute every metric, write handshakes.csv, subjects.csv, the tables
-    (tables.md, tables.tex and one file per table) and the figures into out_dir."""
+    (tables.md, tables.tex and one file per table) and the figures into out_dir.
+
+    The belief figures are drawn in this process while the workers compute the metrics.
+    timings: if given, filled with wall seconds per phase ("load + metrics" includes the belief
+    figures drawn meanwhile, also timed alone as "belief figures"; "csv", "tables", "figures").
+    """
     from quadshake_cli.analysis.loader import load_sessions
     from quadshake_cli.analysis.report import study_tables, write_tables
 
+    clock = {} if timings is None else timings
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    belief_paths: list[Path] = []
+
+    def beliefs_meanwhile(partial) -> None:
+        if figures and partial.beliefs:
+            t = time.perf_counter()
+            belief_paths.extend(write_belief_figures(partial, out_dir))
+            clock["belief figures"] = time.perf_counter() - t
+
+    t0 = time.perf_counter()
     data = load_sessions(
         sessions_dir,
         include_pilot=include_pilot,
         include_incomplete=include_incomplete,
         subjects=subjects,
         workers=workers,
+        while_computing=beliefs_meanwhile,
     )
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    t1 = time.perf_counter()
+    clock["load + metrics"] = t1 - t0
     result = AnalysisResult(
         tables=[],
         warnings=list(data.warnings),
@@ -117,11 +145,17 @@ def analyze(
     )
     result.files.append(_write_csv(data.handshakes, out_dir / "handshakes.csv"))
     result.files.append(_write_csv(data.subjects, out_dir / "subjects.csv"))
+    result.files.extend(belief_paths)
+    t2 = time.perf_counter()
+    clock["csv"] = t2 - t1
     if data.handshakes.empty:
         result.warnings.append(f"no session to analyse in {sessions_dir}")
         return result
     result.tables = study_tables(data.handshakes, data.subjects)
     result.files.extend(write_tables(result.tables, out_dir))
+    t3 = time.perf_counter()
+    clock["tables"] = t3 - t2
     if figures:
-        result.files.extend(write_figures(data, out_dir))
+        result.files.extend(write_figures(data, out_dir, beliefs=False))
+        clock["figures"] = time.perf_counter() - t3
     return result

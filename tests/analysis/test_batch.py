@@ -33,3 +33,18 @@ def test_pool_and_in_process_agree_and_keep_order(files):
     assert np.isnan(serial[2].metrics["amplitude_error_pct"])
     assert serial[3].metrics is None and "T09B.csv" in serial[3].error
     assert pooled[3].metrics is None and "T09B.csv" in pooled[3].error
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_while_waiting_runs_once_in_this_process_and_results_still_come(files, workers):
+    import os
+
+    calls = []
+    out = analyse_files(
+        [Job(p) for p in files[:3]],
+        workers=workers,
+        while_waiting=lambda: calls.append(os.getpid()),
+    )
+    assert calls == [os.getpid()]
+    assert [o.error for o in out] == [None, None, None]
+    assert out[0].metrics["dtw_m"] > 0
