@@ -159,3 +159,30 @@ def test_emulate_answers_and_ctrl_c_exits_130() -> None:
     assert 5 <= answers <= 35  # half of them dropped
     assert code == 130
     assert "go1 emulator stopped: 40 commands, 0 rejected" in rest
+
+
+def test_try_json_is_one_object_with_the_documented_keys(cli):
+    import json
+
+    r = cli("robot", "try", "--backend", "sim", "--subject-seed", "2", "--json")
+    assert r.code == 0, r.err
+    lines = r.out.strip().splitlines()
+    assert len(lines) == 1
+    result = json.loads(lines[0])
+    assert set(result) == {
+        "grasp_detected_after_s",
+        "amplitude_cm",
+        "frequency_hz",
+        "mean_abs_torque_nm",
+        "sim_s",
+        "wall_s",
+    }
+    assert result["grasp_detected_after_s"] > 1.0  # after the detector's nominal window
+    assert result["sim_s"] > 3.0 + result["grasp_detected_after_s"]  # 3 s shake + return
+    assert 0.2 < result["amplitude_cm"] < 10 and 0.5 < result["frequency_hz"] < 4
+    assert 0.1 < result["mean_abs_torque_nm"] < 20
+
+
+def test_try_refuses_out_of_range_parameters(cli):
+    r = cli("robot", "try", "--amplitude", "12")
+    assert r.code == 2 and "amplitude_cm = 12 cm, expected 1–10 cm" in r.err
