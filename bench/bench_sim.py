@@ -56,11 +56,10 @@ def replay_steps_per_s(robot: SimRobot, state: int, log: list[tuple]) -> tuple[f
 
 
 def speed(repeats: int) -> dict[str, float]:
+    """Every step simulated (no ready snapshot), so both rows step the same states."""
     handshake = Handshake(3.5, 1.53, 115.0)
-    robot = SimRobot(hand=HandParams(), seed=0, restore_between=True)
+    robot = SimRobot(hand=HandParams(), seed=0, restore_between=True, ready_snapshot=False)
     robot.prepare()
-    state = robot._sit_state
-    assert state is not None
     raw, raw_cpu, loop, loop_cpu, sim_s = [], [], [], [], []
     for _ in range(repeats):
         robot.command_log = []
@@ -71,7 +70,8 @@ def speed(repeats: int) -> dict[str, float]:
         loop_cpu.append(len(rec) / cpu)
         sim_s.append(len(rec) / rec.rate_hz)
         log, robot.command_log = robot.command_log, None
-        r_wall, r_cpu = replay_steps_per_s(robot, state, log)
+        assert len(log) == len(rec) and robot.last_start_state is not None
+        r_wall, r_cpu = replay_steps_per_s(robot, robot.last_start_state, log)
         raw.append(r_wall)
         raw_cpu.append(r_cpu)
     robot.close()
@@ -83,6 +83,29 @@ def speed(repeats: int) -> dict[str, float]:
         "loop_cpu": med(loop_cpu),
         "sim_s": med(sim_s),
     }
+
+
+def shortcut(repeats: int) -> dict[str, float]:
+    """Wall s per handshake with restore_between, without and with the ready snapshot (same
+    person, same handshake, interleaved), and the Recording length."""
+    handshake = Handshake(3.5, 1.53, 115.0)
+    robots = {
+        flag: SimRobot(hand=HandParams(), seed=0, restore_between=True, ready_snapshot=flag)
+        for flag in (False, True)
+    }
+    times: dict[bool, list[float]] = {False: [], True: []}
+    for r in robots.values():
+        r.prepare()
+        r.perform(handshake)  # the first one takes the snapshot
+    for _ in range(repeats):
+        for flag, r in robots.items():
+            t0 = time.perf_counter()
+            rec = r.perform(handshake)
+            times[flag].append(time.perf_counter() - t0)
+    for r in robots.values():
+        r.close()
+    med = statistics.median
+    return {"full_s": med(times[False]), "snapshot_s": med(times[True]), "rec_s": len(rec) / 1000}
 
 
 def posture(count: int, seed: int) -> dict[str, float]:
@@ -151,6 +174,12 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"per-step CPU cost of control + hand + recording: {over:.1f} µs "
         f"(physics {1e6 / s['raw_cpu']:.1f} µs)"
+    )
+    c = shortcut(repeats + 1)
+    print(
+        f"one handshake ({c['rec_s']:.1f} s recorded) with restore_between: {c['full_s']:.2f} s wall "
+        f"simulating every step, {c['snapshot_s']:.2f} s from the ready snapshot "
+        f"(x{c['full_s'] / c['snapshot_s']:.2f})"
     )
     if not args.quick:
         p = posture(33, seed=7)

@@ -10,8 +10,11 @@
   are used with the axes taken as the link axes (an approximation). The motors' reflected rotor inertia
   (I_rotor * N^2 with N = 6.33, calf 6.33 * 1.5; go1-model.md section 4) is added to each link's moment
   about its joint axis: 0.0045 kg m^2 (hip, thigh), 0.0101 kg m^2 (calf), since PyBullet has no armature.
-  Collision: trunk box, hip cylinders, thigh and calf boxes (the rump sits on the rear thighs), foot
-  spheres r 0.02 m at the end of each calf. Lateral friction 1.0 on every link.
+  Collision: trunk box, hip cylinders, a knee sphere r 0.013 m at the end of each thigh (the rump sits on
+  the rear knees) and a foot sphere r 0.02 m at the end of each calf; the thighs and calves have no other
+  collision shape. Thigh and calf boxes (the first version) put the rump on a box edge, which cost PyBullet
+  ~40 us of its ~110 us step; the knee spheres give the same sitting pose (pitch, roll and trunk position
+  within 0.1 deg, 0.1 deg, 1 mm; same contacts and loads) at ~65 us. Lateral friction 1.0 on every link.
   Contacts are compliant (stiffness 3e4 N/m, damping 500 N s/m: about 3 mm of squash under the 80 N on
   the front-left foot, like the Go1's rubber foot). Rigid contacts left PyBullet's iterative solver
   unconverged in the sitting pose (it ran all 50 iterations) and the residual let the base creep ~0.05 mm/s.
@@ -89,8 +92,8 @@
       <material name="dark"/>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.1065" rpy="0 0 0"/>
-      <geometry><box size="0.034 0.0245 0.213"/></geometry>
+      <origin xyz="0 0 -0.213" rpy="0 0 0"/>
+      <geometry><sphere radius="0.013"/></geometry>
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
@@ -122,10 +125,6 @@
       <geometry><sphere radius="0.02"/></geometry>
       <material name="orange"/>
     </visual>
-    <collision>
-      <origin xyz="0 0 -0.1065" rpy="0 0 0"/>
-      <geometry><box size="0.016 0.016 0.213"/></geometry>
-    </collision>
     <collision>
       <origin xyz="0 0 -0.213" rpy="0 0 0"/>
       <geometry><sphere radius="0.02"/></geometry>
@@ -185,8 +184,8 @@
       <material name="dark"/>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.1065" rpy="0 0 0"/>
-      <geometry><box size="0.034 0.0245 0.213"/></geometry>
+      <origin xyz="0 0 -0.213" rpy="0 0 0"/>
+      <geometry><sphere radius="0.013"/></geometry>
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
@@ -218,10 +217,6 @@
       <geometry><sphere radius="0.02"/></geometry>
       <material name="dark"/>
     </visual>
-    <collision>
-      <origin xyz="0 0 -0.1065" rpy="0 0 0"/>
-      <geometry><box size="0.016 0.016 0.213"/></geometry>
-    </collision>
     <collision>
       <origin xyz="0 0 -0.213" rpy="0 0 0"/>
       <geometry><sphere radius="0.02"/></geometry>
@@ -281,8 +276,8 @@
       <material name="dark"/>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.1065" rpy="0 0 0"/>
-      <geometry><box size="0.034 0.0245 0.213"/></geometry>
+      <origin xyz="0 0 -0.213" rpy="0 0 0"/>
+      <geometry><sphere radius="0.013"/></geometry>
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
@@ -314,10 +309,6 @@
       <geometry><sphere radius="0.02"/></geometry>
       <material name="dark"/>
     </visual>
-    <collision>
-      <origin xyz="0 0 -0.1065" rpy="0 0 0"/>
-      <geometry><box size="0.016 0.016 0.213"/></geometry>
-    </collision>
     <collision>
       <origin xyz="0 0 -0.213" rpy="0 0 0"/>
       <geometry><sphere radius="0.02"/></geometry>
@@ -377,8 +368,8 @@
       <material name="dark"/>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.1065" rpy="0 0 0"/>
-      <geometry><box size="0.034 0.0245 0.213"/></geometry>
+      <origin xyz="0 0 -0.213" rpy="0 0 0"/>
+      <geometry><sphere radius="0.013"/></geometry>
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
@@ -410,10 +401,6 @@
       <geometry><sphere radius="0.02"/></geometry>
       <material name="dark"/>
     </visual>
-    <collision>
-      <origin xyz="0 0 -0.1065" rpy="0 0 0"/>
-      <geometry><box size="0.016 0.016 0.213"/></geometry>
-    </collision>
     <collision>
       <origin xyz="0 0 -0.213" rpy="0 0 0"/>
       <geometry><sphere radius="0.02"/></geometry>

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -45,6 +46,24 @@ HAND_REST_OFFSET_M = (0.30, -0.05, -0.25)
 _STATE_INDEX = {name: i for i, name in enumerate(STATES)}
 
 
+@dataclass(frozen=True)
+class _ReadyPoint:
+    """A wait from the sitting state at the moment the detector has its nominal torques.
+
+    key: the settings it depends on; state: PyBullet saveState id; rows: the Recording rows so far;
+    steps: control steps so far; sm_t_s: the state machine's clock (s); nominal: τ_nom (N·m);
+    foot0: the FR foot in the world at the start of the wait (m, where the hand's rest is set).
+    """
+
+    key: tuple
+    state: int
+    rows: tuple
+    steps: int
+    sm_t_s: float
+    nominal: tuple[float, float, float]
+    foot0: tuple[float, float, float]
+
+
 class SimRobot:
     """A simulated Go1 that gives its paw.
 
@@ -54,7 +73,13 @@ class SimRobot:
     gui: open PyBullet's viewer (and run in real time unless realtime=False);
     restore_between: restore the sitting state saved by prepare() before every handshake (faster,
     but hides drift accumulated over a session); tilt_limit_deg: base roll/pitch change from the
-    sitting attitude that stops the robot (RobotFault).
+    sitting attitude that stops the robot (RobotFault); ready_snapshot: with restore_between, start
+    every handshake after the first from a snapshot taken when the grasp detector got its nominal
+    torques (settle_s + nominal_window_s into the first wait, before the person is cued). Every wait
+    from the sitting state is the same until then (no hand yet, PyBullet is deterministic after a
+    restore), so those steps are copied into the Recording instead of simulated again: the
+    Recording is the same, the rule and the nominal torques are the same numbers. Default: on
+    with restore_between unless running in real time (a viewer would see the wait skipped).
     """
 
     def __init__(
@@ -72,6 +97,7 @@ class SimRobot:
         restore_between: bool = False,
         tilt_limit_deg: float = 15.0,
         urdf: Path | None = None,
+        ready_snapshot: bool | None = None,
     ) -> None:
         self.controller = controller or ControllerSettings()
         self.grasp = grasp or GraspSettings()
@@ -84,12 +110,18 @@ class SimRobot:
         self.pose_settings = poses or PoseSettings.from_yaml(robots_dir() / "go1.yaml")
         self.poses = design(self.pose_settings)
         self.restore_between = restore_between
+        self.ready_snapshot = (
+            (restore_between and not self.realtime) if ready_snapshot is None else ready_snapshot
+        )
         self.tilt_limit_rad = math.radians(tilt_limit_deg)
         self._urdf = urdf
         self._world: SimWorld | None = None
         self._stop = threading.Event()
         self._prepared = False
         self._sit_state: int | None = None
+        self._ready: _ReadyPoint | None = None
+        #: the saved state the last handshake started from (bench/bench_sim.py replays from it)
+        self.last_start_state: int | None = None
         self.sit_attitude: tuple[float, float] | None = None
         self.sit_position: tuple[float, float, float] | None = None
         self.support_margin_m: float | None = None
@@ -140,6 +172,7 @@ class SimRobot:
                 f"polygon, need {ps.min_support_margin_m * 1000:.0f} mm"
             )
         self._sit_state = w.save()
+        self._ready = None
         self._prepared = True
 
     def perform(self, handshake: Handshake, on_state: StateListener | None = None) -> Recording:
@@ -150,8 +183,6 @@ class SimRobot:
         """
         if not self._prepared:
             self.prepare()
-        if self.restore_between and self._sit_state is not None:
-            self.world.restore(self._sit_state)
         return self._run(handshake, on_state)
 
     def perform_free_air(
@@ -161,8 +192,6 @@ class SimRobot:
         nominal torques known), as if it had tripped. For tracking checks and calibration."""
         if not self._prepared:
             self.prepare()
-        if self.restore_between and self._sit_state is not None:
-            self.world.restore(self._sit_state)
         return self._run(handshake, on_state, free_air=True)
 
     def relax(self) -> None:
@@ -246,40 +275,74 @@ class SimRobot:
         tilt_limit = self.tilt_limit_rad
         stop = self._stop
         sin, cos, atan2, asin = math.sin, math.cos, math.atan2, math.asin
+        timeout_steps = round(self.grasp_timeout_s / dt)
 
-        hand = None
-        if self.hand is not None and not free_air:
+        # where the run starts: the sitting state, or the "waiting, detector ready" snapshot
+        ready = None
+        capture = False
+        if self.restore_between and self._sit_state is not None:
+            ready = self._ready_point()
+            if ready is not None and ready.steps < timeout_steps:
+                w.restore(ready.state)
+            else:
+                ready = None
+                w.restore(self._sit_state)
+                capture = self.ready_snapshot and self._ready is None
+        self.last_start_state = ready.state if ready is not None else self._sit_state
+
+        if ready is not None:
+            foot0 = ready.foot0
+        else:
             origin, quat = w.trunk_pose()
             foot0 = self._foot_world(origin, quat, p_nom)
-            rest = tuple(foot0[i] + HAND_REST_OFFSET_M[i] for i in range(3))
+        hand = None
+        if self.hand is not None and not free_air:
+            rest = (
+                foot0[0] + HAND_REST_OFFSET_M[0],
+                foot0[1] + HAND_REST_OFFSET_M[1],
+                foot0[2] + HAND_REST_OFFSET_M[2],
+            )
             hand = VirtualHand(self.hand, rest, dt, self.rng)
         self.last_hand = hand
 
-        timeout_steps = round(self.grasp_timeout_s / dt)
         rows: list[tuple] = []
-        add_row = rows.append
         state = WAITING
         state_i = _STATE_INDEX[WAITING]
         if on_state is not None:
             on_state(state)
         cued = False
-        hand_z0: float | None = None
         step_i = 0
+        if ready is not None:
+            # the same steps as every run from the sitting state up to the detector's nominal
+            # torques (PyBullet is deterministic after a restore): take them from the snapshot
+            rows.extend(ready.rows)
+            step_i = ready.steps
+            sm.t_s = ready.sm_t_s
+            detector.nominal = ready.nominal
+            if hand is not None:
+                hand.cue(step_i * dt)
+            cued = True
+        first_step = step_i
+        add_row = rows.append
+        hand_z0: float | None = None
         nan = math.nan
         t_wall0 = time.perf_counter()
         sim0 = self.sim_time_s
         kp_s, kd_s = self.pose_settings.kp_nm_per_rad, self.pose_settings.kd_nms_per_rad
         q_sit, lim = self.poses.paw, GO1_TORQUE_LIMITS_12
-        support = range(3, 12)
+        # supporting joints: (index, target rad, torque limit N·m)
+        support = tuple((i, q_sit[i], lim[i]) for i in range(3, 12))
         axis_fixed: tuple[float, float] | None = None
         log = self.command_log
+        wait_target = sm.target()  # constant while waiting
         while True:
             if stop.is_set():
                 self._damp()
                 raise RobotFault("stopped: the legs are damped")
             states = get_states(body, joints, physicsClientId=cid)
-            q = [s[0] for s in states]
-            dq = [s[1] for s in states]
+            s0, s1, s2 = states[0], states[1], states[2]
+            q_fr = (s0[0], s1[0], s2[0])
+            dq_fr = (s0[1], s1[1], s2[1])
             pos, quat = get_pose(body, physicsClientId=cid)
             qx, qy, qz, qw = quat
             roll = atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
@@ -291,20 +354,22 @@ class SimRobot:
                     f"base tilted {math.degrees(roll - roll0):.1f}° roll, "
                     f"{math.degrees(pitch - pitch0):.1f}° pitch from sitting: the legs are damped"
                 )
-            target = sm.target()
-            q_fr, dq_fr = (q[0], q[1], q[2]), (dq[0], dq[1], dq[2])
-            out = cartesian_pd(q_fr, dq_fr, target.p_d, target.stiffness, ctrl)
-            tau = list(out.tau)
-            for i in support:
-                t = kp_s * (q_sit[i] - q[i]) - kd_s * dq[i]
-                tau.append(-lim[i] if t < -lim[i] else (lim[i] if t > lim[i] else t))
+            target = wait_target if state == WAITING else sm.target()
+            p_d = target.p_d
+            out = cartesian_pd(q_fr, dq_fr, p_d, target.stiffness, ctrl)
+            tq = out.tau
+            tau = [tq[0], tq[1], tq[2]]
+            for i, q_t, lm in support:
+                s = states[i]
+                t = kp_s * (q_t - s[0]) - kd_s * s[1]
+                tau.append(-lm if t < -lm else (lm if t > lm else t))
 
             t_s = step_i * dt
             if axis_fixed is None:
                 ax, az = -sin(pitch), cos(pitch)
             else:
                 ax, az = axis_fixed
-            p_d, p = target.p_d, out.p
+            p = out.p
             z_d = ax * (p_d[0] - pnx) + az * (p_d[2] - pnz)
             z = ax * (p[0] - pnx) + az * (p[2] - pnz)
             hlx = hly = hlz = hand_z = nan
@@ -315,10 +380,11 @@ class SimRobot:
                     px, py, pz = p
                     r00, r01, r02, r10, r11, r12, r20, r21, r22 = _matrix(qx, qy, qz, qw)
                     bx, by, bz = hcx + px, hcy + py, hcz + pz
-                    wr0 = r00 * bx + r01 * by + r02 * bz
-                    wr1 = r10 * bx + r11 * by + r12 * bz
-                    wr2 = r20 * bx + r21 * by + r22 * bz
-                    foot = (pos[0] + wr0, pos[1] + wr1, pos[2] + wr2)
+                    foot = (
+                        pos[0] + r00 * bx + r01 * by + r02 * bz,
+                        pos[1] + r10 * bx + r11 * by + r12 * bz,
+                        pos[2] + r20 * bx + r21 * by + r22 * bz,
+                    )
                     if hstate == HOLDING:
                         # the trunk barely moves: the foot's world velocity is R v
                         vx, vy, vz = out.v
@@ -334,10 +400,10 @@ class SimRobot:
                         apply_force(body, calf, force, foot, world_frame, physicsClientId=cid)
                     # hand in the leg frame: p + Rᵀ (x − foot)
                     hxw = hand.x
-                    d0, d1, d2 = hxw[0] - foot[0], hxw[1] - foot[1], hxw[2] - foot[2]
-                    hlx = px + r00 * d0 + r10 * d1 + r20 * d2
-                    hly = py + r01 * d0 + r11 * d1 + r21 * d2
-                    hlz = pz + r02 * d0 + r12 * d1 + r22 * d2
+                    e0, e1, e2 = hxw[0] - foot[0], hxw[1] - foot[1], hxw[2] - foot[2]
+                    hlx = px + r00 * e0 + r10 * e1 + r20 * e2
+                    hly = py + r01 * e0 + r11 * e1 + r21 * e2
+                    hlz = pz + r02 * e0 + r12 * e1 + r22 * e2
                     if hand.state == HOLDING:
                         # the person's own (intended) vertical motion, from where the paw was grasped
                         if hand_z0 is None:
@@ -347,11 +413,11 @@ class SimRobot:
             step_sim(physicsClientId=cid)
             if log is not None:
                 log.append((tau, force, foot))
-            v, tq = out.v, out.tau
+            v = out.v
             add_row(
                 (
                     t_s, state_i, p_d[0], p_d[1], p_d[2], p[0], p[1], p[2], v[0], v[1], v[2],
-                    q[0], q[1], q[2], dq[0], dq[1], dq[2], tq[0], tq[1], tq[2],
+                    q_fr[0], q_fr[1], q_fr[2], dq_fr[0], dq_fr[1], dq_fr[2], tq[0], tq[1], tq[2],
                     hlx, hly, hlz, z_d, z, hand_z, pitch,
                 )
             )  # fmt: skip
@@ -360,9 +426,13 @@ class SimRobot:
             if free_air and detector.ready:
                 detector.tripped = True  # free air: start as if grasped
             new = sm.advance(tq, pitch)
-            if not cued and hand is not None and detector.ready:
-                hand.cue(step_i * dt)
+            if not cued and detector.ready:
+                if hand is not None:
+                    hand.cue(step_i * dt)
                 cued = True
+                if capture:
+                    self._capture_ready(rows, step_i, sm.t_s, detector.nominal, foot0)
+                    capture = False
             if new != state:
                 if new == SHAKING:
                     axis_fixed = (-sin(sm.pitch_rad), cos(sm.pitch_rad))
@@ -375,7 +445,7 @@ class SimRobot:
                 if state == DONE:
                     break
             if state == WAITING and step_i >= timeout_steps:
-                self.sim_time_s = sim0 + step_i * dt
+                self.sim_time_s = sim0 + (step_i - first_step) * dt
                 error = GraspTimeout(
                     f"no grasp detected in {self.grasp_timeout_s:g} s of waiting "
                     f"({self.grasp.detector} rule); the paw is at its waiting pose"
@@ -383,19 +453,45 @@ class SimRobot:
                 error.recording = _recording(rows, None, ctrl.rate_hz, {"backend": "sim"})  # type: ignore[attr-defined]
                 raise error
             if self.realtime and step_i % 20 == 0:
-                self._pace(t_wall0, step_i * dt)
-        self.sim_time_s = sim0 + step_i * dt
+                self._pace(t_wall0, (step_i - first_step) * dt)
+        self.sim_time_s = sim0 + (step_i - first_step) * dt
         meta = {
             "backend": "sim",
             "handshake": handshake.as_dict(),
             "grasp_detector": self.grasp.detector,
             "wall_s": time.perf_counter() - t_wall0,
+            # steps before this one were not simulated again but taken from the ready snapshot
+            "ready_snapshot_s": first_step * dt if ready is not None else 0.0,
         }
         if hand is not None:
             meta["hand"] = hand.params.as_dict()
             meta["hand_grasp_s"] = hand.grasp_s
             meta["hand_release_s"] = hand.release_s
         return _recording(rows, sm.grasp_s, ctrl.rate_hz, meta)
+
+    def _ready_key(self) -> tuple:
+        """What the steps up to the detector's nominal torques depend on (besides the sit state)."""
+        g = self.grasp
+        return (self.controller, g.settle_s, g.nominal_window_s, self.tilt_limit_rad)
+
+    def _ready_point(self) -> _ReadyPoint | None:
+        """The "waiting, detector ready" snapshot, if one matches the current settings."""
+        ready = self._ready
+        if not self.ready_snapshot or ready is None or ready.key != self._ready_key():
+            return None
+        return ready
+
+    def _capture_ready(self, rows: list[tuple], steps: int, sm_t_s: float, nominal, foot0) -> None:
+        """Snapshot the world as the detector gets its nominal torques (after `steps` steps)."""
+        self._ready = _ReadyPoint(
+            key=self._ready_key(),
+            state=self.world.save(),
+            rows=tuple(rows),
+            steps=steps,
+            sm_t_s=sm_t_s,
+            nominal=tuple(nominal),
+            foot0=foot0,
+        )
 
     def _foot_world(self, origin, quat, p_leg) -> tuple[float, float, float]:
         rot = quat_to_matrix(quat)

@@ -147,3 +147,56 @@ def test_same_seed_same_recording() -> None:
     assert len(a) == len(b)
     np.testing.assert_array_equal(a.tau, b.tau)
     np.testing.assert_array_equal(a.hand, b.hand)
+
+
+def test_ready_snapshot_gives_the_same_recording_as_simulating_every_step() -> None:
+    """With restore_between, a handshake restored to "waiting, detector ready" records exactly
+    what one simulated from the sitting state records."""
+    second = Handshake(5.0, 2.0, 150.0)
+
+    def session(snapshot: bool):
+        with SimRobot(
+            hand=HandParams(), rng=np.random.default_rng(1), restore_between=True,
+            ready_snapshot=snapshot,
+        ) as r:  # fmt: skip
+            r.perform(HANDSHAKE_A)  # calibrates (and takes the snapshot)
+            r.rng = np.random.default_rng(2)
+            return r.perform(second)
+
+    full, restored = session(False), session(True)
+    assert full.meta["ready_snapshot_s"] == 0.0
+    # the snapshot is taken at settle_s + nominal_window_s (2 s) into the wait
+    assert restored.meta["ready_snapshot_s"] == pytest.approx(2.0)
+    assert restored.grasp_s == full.grasp_s
+    for name in ("t", "state", "p_d", "p", "v", "q", "dq", "tau", "hand", "z_d", "z", "hand_z"):
+        np.testing.assert_array_equal(getattr(restored, name), getattr(full, name), err_msg=name)
+    np.testing.assert_array_equal(restored.pitch, full.pitch)
+
+
+def test_ready_snapshot_defaults_follow_restore_between() -> None:
+    assert SimRobot(restore_between=True).ready_snapshot
+    assert not SimRobot(restore_between=False).ready_snapshot
+    assert not SimRobot(restore_between=True, realtime=True).ready_snapshot
+
+
+def test_entrainment_a_passive_robot_leaves_the_frequency_a_shaking_one_pulls_it(
+    robot: SimRobot,
+) -> None:
+    """The person perceives the paw relative to their own predicted motion (efference copy):
+    their own echo no longer drags their frequency; the robot's motion pulls it part of the way."""
+    person = HandParams(preferred_frequency_hz=1.6, amplitude_cm=4.0, entrainment=0.8)
+
+    def frequency_shift(handshake: Handshake) -> tuple[float, float]:
+        robot.hand = person
+        robot.rng = np.random.default_rng(0)
+        robot.perform(handshake)
+        hand = robot.last_hand
+        return hand.shaking_frequency_hz - hand.preferred_frequency_hz, hand.preferred_frequency_hz
+
+    for k in (30.0, 200.0):
+        shift, _ = frequency_shift(Handshake(0.0, 0.0, k))
+        assert abs(shift) < 0.12  # Hz; the colleague's diagnosis: −0.3…−0.5 Hz before
+    for f_robot in (1.2, 2.0):
+        shift, pref = frequency_shift(Handshake(4.0, f_robot, 200.0))
+        share = shift / (f_robot - pref)
+        assert 0.15 < share < 0.8  # towards the robot, not all the way
