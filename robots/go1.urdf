@@ -12,9 +12,12 @@
   about its joint axis: 0.0045 kg m^2 (hip, thigh), 0.0101 kg m^2 (calf), since PyBullet has no armature.
   Collision: trunk box, hip cylinders, a knee sphere r 0.013 m at the end of each thigh (the rump sits on
   the rear knees) and a foot sphere r 0.02 m at the end of each calf; the thighs and calves have no other
-  collision shape. Thigh and calf boxes (the first version) put the rump on a box edge, which cost PyBullet
-  ~40 us of its ~110 us step; the knee spheres give the same sitting pose (pitch, roll and trunk position
-  within 0.1 deg, 0.1 deg, 1 mm; same contacts and loads) at ~65 us. Lateral friction 1.0 on every link.
+  collision shape. Thigh and calf boxes (the first version) put the rump on box edges, which cost PyBullet
+  ~100 us per step; the knee spheres give the same sitting pose (pitch, roll and trunk position within
+  0.1 deg, 0.1 deg, 0.6 mm; same contacts and loads) at ~75 us. A point contact has no torsional grip, so
+  the knees carry spinning friction 0.01 m (a small rubbery patch): without it the base turned about
+  the knees and slid 4 mm over 33 handshakes instead of the box model's 2 mm (bench/bench_sim.py).
+  Lateral friction 1.0 on every link.
   Contacts are compliant (stiffness 3e4 N/m, damping 500 N s/m: about 3 mm of squash under the 80 N on
   the front-left foot, like the Go1's rubber foot). Rigid contacts left PyBullet's iterative solver
   unconverged in the sitting pose (it ran all 50 iterations) and the residual let the base creep ~0.05 mm/s.
@@ -97,6 +100,7 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <spinning_friction value="0.01"/>
       <stiffness value="30000"/>
       <damping value="500"/>
     </contact>
@@ -189,6 +193,7 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <spinning_friction value="0.01"/>
       <stiffness value="30000"/>
       <damping value="500"/>
     </contact>
@@ -281,6 +286,7 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <spinning_friction value="0.01"/>
       <stiffness value="30000"/>
       <damping value="500"/>
     </contact>
@@ -373,6 +379,7 @@
     </collision>
     <contact>
       <lateral_friction value="1.0"/>
+      <spinning_friction value="0.01"/>
       <stiffness value="30000"/>
       <damping value="500"/>
     </contact>

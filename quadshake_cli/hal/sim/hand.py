@@ -173,7 +173,7 @@ class VirtualHand:
         power = 0.5 * self.amp_m * self.amp_m
         self._lms_rate = dt_s / EFFERENCE_LEARNING_S / power if power > 0.0 else 0.0
         self._pull_m = params.grasp_pull_cm / 100.0
-        self._tug_seen0 = 0.0
+        self._dt_per_kg = dt_s / params.mass_kg
         #: what the person perceives of the partner's motion (m), after the efference copy
         self.felt_m = 0.0
         #: the oscillator's frequency (Hz) when the person noticed the robot stop
@@ -257,7 +257,6 @@ class VirtualHand:
         self._delay_i = 0 if i == len(line) else i
         if held < p.delay_s:
             seen = 0.0
-            self._tug_seen0 = 0.0
         self._mean += self._perceive_a * (seen - self._mean)
         felt = seen - self._mean
         if amp > 0.0 and seen_env > 0.0:
@@ -280,7 +279,7 @@ class VirtualHand:
         if env == 0.0 and target_env == 1.0 and not stopping and self._w_sin == 0.0 and amp > 0.0:
             # the tug was their own move too: how far the paw followed it is their first guess
             # of how far it follows their own motion
-            g = -(seen - self._tug_seen0) / self._pull_m if self._pull_m != 0.0 else 0.0
+            g = -seen / self._pull_m if self._pull_m != 0.0 else 0.0
             self._w_sin = 0.0 if g < 0.0 else (1.0 if g > 1.0 else g)
         drive = felt * (env / DRIVE_SCALE_M)
         drive = -DRIVE_MAX if drive < -DRIVE_MAX else (DRIVE_MAX if drive > DRIVE_MAX else drive)
@@ -326,15 +325,16 @@ class VirtualHand:
         kg, cg = p.grip_stiffness_npm * grip, p.grip_damping_nspm * grip
         ka, ca = p.stiffness_npm, p.damping_nspm
         x, v = self.x, self.v
-        gx = kg * (foot[0] - x[0]) + cg * (foot_v[0] - v[0])
-        gy = kg * (foot[1] - x[1]) + cg * (foot_v[1] - v[1])
-        gz = kg * (foot[2] - x[2]) + cg * (foot_v[2] - v[2])
-        k = dt / p.mass_kg
-        v[0] += (gx + ka * (ref[0] - x[0]) - ca * v[0]) * k
-        v[1] += (gy + ka * (ref[1] - x[1]) - ca * v[1]) * k
-        v[2] += (gz + ka * (ref[2] - x[2]) + ca * (ref_vz - v[2]) - self._weight_n) * k
-        x[0] += v[0] * dt
-        x[1] += v[1] * dt
-        x[2] += v[2] * dt
+        x0, x1, x2 = x
+        v0, v1, v2 = v
+        gx = kg * (foot[0] - x0) + cg * (foot_v[0] - v0)
+        gy = kg * (foot[1] - x1) + cg * (foot_v[1] - v1)
+        gz = kg * (foot[2] - x2) + cg * (foot_v[2] - v2)
+        k = self._dt_per_kg
+        v0 += (gx + ka * (ref[0] - x0) - ca * v0) * k
+        v1 += (gy + ka * (ref[1] - x1) - ca * v1) * k
+        v2 += (gz + ka * (ref[2] - x2) + ca * (ref_vz - v2) - self._weight_n) * k
+        v[0], v[1], v[2] = v0, v1, v2
+        x[0], x[1], x[2] = x0 + v0 * dt, x1 + v1 * dt, x2 + v2 * dt
         self._grip_force_z = gz
         return (-gx, -gy, -gz)

@@ -43,6 +43,8 @@ from quadshake_cli.handshake.state_machine import (
 
 #: Where the person's hand rests before reaching, relative to the paw (m, world): in front, lower.
 HAND_REST_OFFSET_M = (0.30, -0.05, -0.25)
+#: Control steps between two checks of the base roll (the pitch is checked every step).
+GUARD_STEPS = 10
 _STATE_INDEX = {name: i for i, name in enumerate(STATES)}
 
 
@@ -335,6 +337,7 @@ class SimRobot:
         axis_fixed: tuple[float, float] | None = None
         log = self.command_log
         wait_target = sm.target()  # constant while waiting
+        roll = roll0
         while True:
             if stop.is_set():
                 self._damp()
@@ -345,9 +348,11 @@ class SimRobot:
             dq_fr = (s0[1], s1[1], s2[1])
             pos, quat = get_pose(body, physicsClientId=cid)
             qx, qy, qz, qw = quat
-            roll = atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
             sp = 2.0 * (qw * qy - qz * qx)
             pitch = asin(-1.0 if sp < -1.0 else (1.0 if sp > 1.0 else sp))
+            # tilt guard: pitch every step (it is recorded anyway), roll every GUARD_STEPS
+            if step_i % GUARD_STEPS == 0 or abs(pitch - pitch0) > tilt_limit:
+                roll = atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
             if abs(roll - roll0) > tilt_limit or abs(pitch - pitch0) > tilt_limit:
                 self._damp()
                 raise RobotFault(
