@@ -9,6 +9,9 @@ Rows:
 * handshake — restoreState(sitting) then SimRobot.perform(): wait for the virtual hand's grasp,
   3 s of shaking, 1 s of return, with the Cartesian PD, grasp detector, hand and Recording.
 Both are timed interleaved (median of the repeats), so machine load hits them alike.
+Both rows simulate every step (ready_snapshot=False). A third line times one handshake with
+restore_between with and without the ready snapshot (the first 2 s of waiting, settle + nominal
+window, restored instead of simulated; the Recording is the same).
 Without --quick it also performs 33 handshakes spanning the parameter range in one sitting
 (no restore between them) and reports the base's tilt and slide, and the grasp-detection latency.
 """

@@ -19,6 +19,7 @@ def test_sample_stays_in_the_plausible_ranges() -> None:
     assert all(1.0 <= p.mass_kg <= 2.0 and 100 <= p.stiffness_npm <= 600 for p in people)
     assert all(0.05 <= p.damping_nspm / p.stiffness_npm <= 0.1 for p in people)
     assert all(0.1 <= p.delay_s <= 0.15 for p in people)
+    assert all(0.2 <= p.entrainment <= 0.8 for p in people)
 
 
 def _drive(params: HandParams, seconds: float, foot_z=lambda t: 0.0, stop_at: float | None = None):
