@@ -7,15 +7,16 @@ All backends call :func:`cartesian_pd` — there is no second copy of this law a
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from quadshake_cli.handshake.kinematics import Mat3, Vec3, foot_position_and_jacobian
 from quadshake_cli.handshake.settings import ControllerSettings
 
 
-@dataclass(frozen=True)
-class PDOutput:
-    """One control step: joint torques (N·m, clamped), foot position (m) and velocity (m/s)."""
+class PDOutput(NamedTuple):
+    """One control step: joint torques (N·m, clamped), foot position (m) and velocity (m/s).
+
+    A NamedTuple, not a dataclass: one is made every millisecond."""
 
     tau: Vec3
     p: Vec3

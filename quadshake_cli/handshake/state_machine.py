@@ -6,7 +6,7 @@ It decides the desired foot position and the stiffness for every step; the backe
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from quadshake_cli.handshake.grasp import GraspDetector
 from quadshake_cli.handshake.kinematics import Vec3
@@ -17,9 +17,10 @@ from quadshake_cli.handshake.trajectory import blend, shaking_target
 WAITING, SHAKING, RETURNING, DONE = "waiting", "shaking", "returning", "done"
 
 
-@dataclass(frozen=True)
-class Target:
-    """What to track this step: foot p_d (m, leg frame), stiffness k (N/m), the current state."""
+class Target(NamedTuple):
+    """What to track this step: foot p_d (m, leg frame), stiffness k (N/m), the current state.
+
+    A NamedTuple, not a dataclass: one is made every millisecond."""
 
     p_d: Vec3
     stiffness: float
