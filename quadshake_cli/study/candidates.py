@@ -64,7 +64,7 @@ def validation_alternatives(optimum: Handshake, protocol: Protocol) -> list[Alte
     A change that would leave the range is reflected to the other side (the protocol guarantees
     2·δ ≤ range, so one side always fits). For a passive optimum (a = f = 0) amplitude and frequency
     changes are not handshakes of the protocol: they become the gentlest active handshakes at the
-    same stiffness (a = a_min, f = f_min) moved up by δ in that parameter.
+    same stiffness (a = a_min, f = f_min) moved up by δ in that parameter. Duplicates are dropped.
     """
     r = protocol.ranges
     bounds = {
@@ -98,4 +98,17 @@ def validation_alternatives(optimum: Handshake, protocol: Protocol) -> list[Alte
             out.append(
                 Alternative(parameter, applied, delta, _perturbed(optimum, parameter, value), note)
             )
+    return _distinct(out, optimum)
+
+
+def _distinct(alternatives: list[Alternative], optimum: Handshake) -> list[Alternative]:
+    """Each handshake once, never the optimum itself (a reflected change can repeat the other
+    direction's: k = 200 ± 40 in a 30–200 range both give 160). A subject then meets fewer pairs
+    rather than the same comparison twice."""
+    seen = {optimum}
+    out = []
+    for alt in alternatives:
+        if alt.handshake not in seen:
+            seen.add(alt.handshake)
+            out.append(alt)
     return out
