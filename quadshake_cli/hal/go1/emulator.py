@@ -284,7 +284,10 @@ class PyBulletPlant:
     hand: a HandParams for a virtual person (None: nobody); the hand is cued once the FR leg has
     been in torque mode (kp = 0) and still for ``cue_quiet_s`` s, and told the robot stopped
     ``hand_hold_s`` s after it grasped (see ``HandTiming``: both follow the protocol); after a
-    posture glide (prepare) it also waits out ``prepare_hold_s`` (default: poses.paw.hold_s).
+    posture glide (prepare: FR joint targets moving under kp > 0) it also waits out
+    ``prepare_hold_s`` (default: poses.paw.hold_s). Between handshakes Go1Robot holds the FR
+    joints still by the motors' PD: not torque mode, so the person does not reach then (they
+    would grasp before the next wait's detector has measured its nominal torques on a free paw).
     rng: the hand's randomness. gui: PyBullet's viewer. battery_soc: %, reported in every state.
     """
 
@@ -321,6 +324,7 @@ class PyBulletPlant:
             self.pose_settings.paw_hold_s if prepare_hold_s is None else prepare_hold_s
         )
         self._posing = False
+        self._fr_q_prev: tuple[float, float, float] | None = None
         self.t_s = 0.0
         self.hand = None
         self.hands_done = 0
@@ -356,8 +360,11 @@ class PyBulletPlant:
             cmd.motors[i].mode == MODE_SERVO and cmd.motors[i].kp == 0.0 for i in range(3)
         )
         speed = math.sqrt(sum(v * v for v in foot_v))
+        fr_q = (cmd.motors[0].q, cmd.motors[1].q, cmd.motors[2].q)
+        gliding = not torque_mode and cmd.motors[0].kp > 0.0 and fr_q != self._fr_q_prev
+        self._fr_q_prev = fr_q
         if self.hand is None:
-            if not torque_mode and cmd.motors[0].kp > 0.0:
+            if gliding:
                 self._posing = True  # a posture glide: prepare() ends with the paw hold
             self._quiet_s = self._quiet_s + dt if (torque_mode and speed < 0.05) else 0.0
             needed = self.cue_quiet_s + (self.prepare_hold_s if self._posing else 0.0)

@@ -114,12 +114,31 @@ class PawBehaviour:
         self.done = threading.Event()
         self.events: queue.SimpleQueue[str] = queue.SimpleQueue()
         self._axis_pitch: float | None = None
+        self.kp, self.kd = kp, kd
+        self._last_tau = (0.0, 0.0, 0.0)
+        self._hold_cmd: LowCmd | None = None
+
+    def _between(self, q: tuple[float, float, float]) -> LowCmd:
+        """Once the handshake is done, until the next behaviour: hold the FR joints where they are with the
+        motors' own PD (kp, kd) on top of the last torque (N·m), so the paw does not move.
+
+        Holding it by joint PD rather than in torque mode tells a waiting person (and the
+        emulator's) that the robot is not waiting for a grasp yet: only ``perform`` waits in
+        torque mode, so the grasp detector measures its nominal torques on a free paw.
+        """
+        if self._hold_cmd is None:
+            tau = self._last_tau
+            fr = [MotorCmd(MODE_SERVO, q[i], 0.0, tau[i], self.kp, self.kd) for i in range(3)]
+            self._hold_cmd = LowCmd(fr + list(self.support))
+        return self._hold_cmd
 
     def __call__(self, state: LowState, t_s: float) -> LowCmd:
         m = state.motors
         q = (m[0].q, m[1].q, m[2].q)
         dq = (m[0].dq, m[1].dq, m[2].dq)
         sm = self.machine
+        if sm is not None and self.done.is_set():
+            return self._between(q)
         if sm is None or self.done.is_set():
             p_d, k, name = self.p_nom, self.controller.waiting_stiffness, WAITING
         else:
@@ -137,6 +156,7 @@ class PawBehaviour:
         )
         if self.done.is_set():
             return cmd
+        self._last_tau = (t0, t1, t2)
         self.steps += 1
         if sm is None:
             if self.steps >= self.hold_steps:
@@ -179,7 +199,9 @@ class Go1Robot:
     waiting before GraspTimeout; local_port / local_host: our UDP end; poses: stand/sit/paw
     settings (robots/go1.yaml); limits, guards, encrypt_crc: the safety layer and the CRC form
     (None: from robots/go1.yaml and the bench config, see hal/go1/settings.py); connect_timeout_s: s to wait for the first LowState; stand_s: s to
-    glide from the pose found to standing.
+    glide from the pose found to standing; release_s: s the paw is held still by joint PD after
+    a handshake before the next wait may start (the person notices the end and lets go, ~0.35 s,
+    before the grasp detector measures the free paw's nominal torques).
     """
 
     def __init__(
@@ -198,6 +220,7 @@ class Go1Robot:
         local_host: str = "",
         connect_timeout_s: float = 1.0,
         stand_s: float = 2.0,
+        release_s: float = 0.6,
         clock: Callable[[], float] = time.perf_counter,
     ) -> None:
         if robot_ip is None or robot_port is None:
@@ -231,6 +254,8 @@ class Go1Robot:
         self.encrypt_crc = encrypt_crc
         self.connect_timeout_s = connect_timeout_s
         self.stand_s = stand_s
+        self.release_s = release_s
+        self._ended_s: float | None = None  # time.monotonic() when the last handshake ended
         self.clock = clock
         self.link: UdpLink | None = None
         self.safety: Safety | None = None
@@ -338,11 +363,15 @@ class Go1Robot:
             buffer=buffer,
             timeout_s=self.grasp_timeout_s,
         )
+        loop, safety = self.loop, self.safety
+        assert loop is not None and safety is not None
+        if self._ended_s is not None:
+            # the last handshake's paw is still held by joint PD: let the person let go first
+            time.sleep(max(0.0, self._ended_s + self.release_s - time.monotonic()))
         if on_state is not None:
             on_state(WAITING)
         t_wall0 = time.perf_counter()
-        loop, safety = self.loop, self.safety
-        assert loop is not None and safety is not None
+        self._ended_s = None
         loop.set_behaviour(paw)
         try:
             while not paw.done.wait(0.005):
@@ -352,6 +381,7 @@ class Go1Robot:
                 if not loop.running:
                     raise RobotFault(f"the control loop stopped ({loop.error})")
             self._drain(paw, on_state)
+            self._ended_s = time.monotonic()
             if safety.fault is not None:
                 raise RobotFault(f"{safety.fault}; the legs are damped")
         except RobotFault:
