@@ -118,6 +118,9 @@ def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
     # 2 training pairs + the optimized one + 1 validation pair
     assert len(performed) == 2 * 2 + 1 + 1 * 2
     assert events[-1]["type"] == "completed"
+    # every grasp is detected soon after the person arrives: the nominal torques of the next wait
+    # are measured without the previous person's hand on the paw (a 10–40 s wait before the fix)
+    assert max(e["grasp_s"] for e in performed) < 6.0
     csvs = sorted(p.name for p in (tmp_path / "g1" / "handshakes").iterdir())
     assert csvs == sorted(Path(e["csv"]).name for e in performed)
     import pandas as pd
