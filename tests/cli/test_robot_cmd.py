@@ -13,27 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator, PyBulletPlant
+from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator, PyBulletPlant, RecordingPlant
 from quadshake_cli.hal.go1.link import RobotAddress, UdpLink
 from quadshake_cli.hal.go1.safety import damping_cmd
 from quadshake_cli.hal.go1.wire import BmsState, LowCmd, LowState, MotorState
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-class RecordingPlant:
-    """Wraps a plant and keeps every command it was given."""
-
-    def __init__(self, plant) -> None:
-        self.plant = plant
-        self.commands: list[LowCmd] = []
-
-    def apply(self, cmd: LowCmd) -> LowState:
-        self.commands.append(cmd)
-        return self.plant.apply(cmd)
-
-    def close(self) -> None:
-        self.plant.close()
 
 
 class FixedPlant:

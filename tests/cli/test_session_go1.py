@@ -22,31 +22,22 @@ import numpy as np
 import pytest
 import yaml
 
-from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator, HandTiming, PyBulletPlant
+from quadshake_cli.hal.go1.emulator import (
+    Faults,
+    Go1Emulator,
+    HandTiming,
+    PyBulletPlant,
+    RecordingPlant,
+)
 from quadshake_cli.hal.go1.safety import damping_cmd
 from quadshake_cli.hal.go1.settings import BENCH_CONFIG_ENV
-from quadshake_cli.hal.go1.wire import MODE_DAMPING, LowCmd, LowState
+from quadshake_cli.hal.go1.wire import MODE_DAMPING
 from quadshake_cli.study.protocol import load_protocol
 from quadshake_cli.study.responders import VirtualSubject
 
 ROOT = Path(__file__).resolve().parents[2]
 SHORT = ROOT / "tests" / "data" / "short.yaml"
 TINY = ROOT / "tests" / "data" / "tiny.yaml"  # 2 training pairs, OPT, 1 validation pair, 0.6 s
-
-
-class RecordingPlant:
-    """Wraps a plant and keeps every command it was given."""
-
-    def __init__(self, plant) -> None:
-        self.plant = plant
-        self.commands: list[LowCmd] = []
-
-    def apply(self, cmd: LowCmd) -> LowState:
-        self.commands.append(cmd)
-        return self.plant.apply(cmd)
-
-    def close(self) -> None:
-        self.plant.close()
 
 
 def start_emulator(*args: str) -> tuple[subprocess.Popen, int, str]:

@@ -87,6 +87,21 @@ class Plant(Protocol):
     def close(self) -> None: ...
 
 
+class RecordingPlant:
+    """A plant that keeps every LowCmd it was given (for tests and for inspecting a session)."""
+
+    def __init__(self, plant: Plant) -> None:
+        self.plant = plant
+        self.commands: list[LowCmd] = []
+
+    def apply(self, cmd: LowCmd) -> LowState:
+        self.commands.append(cmd)
+        return self.plant.apply(cmd)
+
+    def close(self) -> None:
+        self.plant.close()
+
+
 @dataclass(frozen=True)
 class Faults:
     """drop_rate: share of answers not sent; delay_s / jitter_s: s added to every answer (jitter
