@@ -122,6 +122,13 @@ class Cohort:
         }
 
 
+def _share_or_number(value: Any, source: str, key: str, expected: str, ok) -> float:
+    """value as a float if it is a number (not a bool) that satisfies ok; else CohortError."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not ok(value):
+        raise CohortError(source, key, repr(value), expected)
+    return float(value)
+
+
 def load_cohort(name_or_path: str | Path) -> Cohort:
     """A cohort by name (cohorts/NAME.yaml) or path; CohortError names the key that is wrong."""
     import yaml
@@ -147,8 +154,7 @@ def load_cohort(name_or_path: str | Path) -> Cohort:
     if not isinstance(groups, dict) or not groups or set(groups) - set(GROUPS):
         raise CohortError(source, "groups", repr(groups), f"shares of {', '.join(GROUPS)}")
     for g, share in groups.items():
-        if isinstance(share, bool) or not isinstance(share, int | float) or share < 0:
-            raise CohortError(source, f"groups.{g}", repr(share), "a share ≥ 0")
+        _share_or_number(share, source, f"groups.{g}", "a share ≥ 0", lambda v: v >= 0)
     if not math.isclose(sum(groups.values()), 1.0, abs_tol=1e-6):
         raise CohortError(
             source, "groups", f"shares summing to {sum(groups.values()):g}", "a sum of 1"
@@ -163,15 +169,10 @@ def load_cohort(name_or_path: str | Path) -> Cohort:
             source, f"preference.{sorted(extra)[0]}", "an unknown key", ", ".join(needed)
         )
     preference = {k: _distribution(pref.get(k), source, f"preference.{k}") for k in needed}
-    concentration = pref.get("weight_concentration", 1.0)
-    if (
-        isinstance(concentration, bool)
-        or not isinstance(concentration, int | float)
-        or concentration <= 0
-    ):
-        raise CohortError(
-            source, "preference.weight_concentration", repr(concentration), "a number > 0"
-        )
+    concentration = _share_or_number(
+        pref.get("weight_concentration", 1.0), source, "preference.weight_concentration",
+        "a number > 0", lambda v: v > 0,
+    )  # fmt: skip
     hand_spec = data.get("hand")
     if not isinstance(hand_spec, dict):
         raise CohortError(source, "hand", repr(hand_spec), "a mapping")
@@ -182,13 +183,10 @@ def load_cohort(name_or_path: str | Path) -> Cohort:
             source, f"hand.{sorted(extra)[0]}", "an unknown key", ", ".join(hand_keys)
         )
     hand = {k: _distribution(hand_spec.get(k), source, f"hand.{k}") for k in hand_keys}
-    passive_share = hand_spec.get("passive_share", 0.0)
-    if (
-        isinstance(passive_share, bool)
-        or not isinstance(passive_share, int | float)
-        or not 0 <= passive_share <= 1
-    ):
-        raise CohortError(source, "hand.passive_share", repr(passive_share), "a share in [0, 1]")
+    passive_share = _share_or_number(
+        hand_spec.get("passive_share", 0.0), source, "hand.passive_share", "a share in [0, 1]",
+        lambda v: 0 <= v <= 1,
+    )  # fmt: skip
     return Cohort(
         str(data.get("name", path.stem)),
         {k: float(v) for k, v in groups.items()},
