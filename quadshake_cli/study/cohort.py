@@ -122,6 +122,20 @@ class Cohort:
         }
 
 
+def _distributions(
+    data: dict, name: str, keys: tuple[str, ...], also: str, source: str
+) -> tuple[dict, dict[str, Distribution]]:
+    """The section `name`: a mapping of exactly `keys` (plus the optional `also`), each a
+    Distribution. Returns the raw section and the distributions."""
+    section = data.get(name)
+    if not isinstance(section, dict):
+        raise CohortError(source, name, repr(section), "a mapping")
+    extra = set(section) - set(keys) - {also}
+    if extra:
+        raise CohortError(source, f"{name}.{sorted(extra)[0]}", "an unknown key", ", ".join(keys))
+    return section, {k: _distribution(section.get(k), source, f"{name}.{k}") for k in keys}
+
+
 def _share_or_number(value: Any, source: str, key: str, expected: str, ok) -> float:
     """value as a float if it is a number (not a bool) that satisfies ok; else CohortError."""
     if isinstance(value, bool) or not isinstance(value, int | float) or not ok(value):
@@ -159,30 +173,14 @@ def load_cohort(name_or_path: str | Path) -> Cohort:
         raise CohortError(
             source, "groups", f"shares summing to {sum(groups.values()):g}", "a sum of 1"
         )
-    pref = data.get("preference")
-    if not isinstance(pref, dict):
-        raise CohortError(source, "preference", repr(pref), "a mapping")
     needed = ("amplitude_cm", "frequency_hz", "stiffness", "beta", "lapse_rate")
-    extra = set(pref) - set(needed) - {"weight_concentration"}
-    if extra:
-        raise CohortError(
-            source, f"preference.{sorted(extra)[0]}", "an unknown key", ", ".join(needed)
-        )
-    preference = {k: _distribution(pref.get(k), source, f"preference.{k}") for k in needed}
+    pref, preference = _distributions(data, "preference", needed, "weight_concentration", source)
     concentration = _share_or_number(
         pref.get("weight_concentration", 1.0), source, "preference.weight_concentration",
         "a number > 0", lambda v: v > 0,
     )  # fmt: skip
-    hand_spec = data.get("hand")
-    if not isinstance(hand_spec, dict):
-        raise CohortError(source, "hand", repr(hand_spec), "a mapping")
     hand_keys = ("mass_kg", "stiffness_npm", "damping_s", "delay_s", "entrainment")
-    extra = set(hand_spec) - set(hand_keys) - {"passive_share"}
-    if extra:
-        raise CohortError(
-            source, f"hand.{sorted(extra)[0]}", "an unknown key", ", ".join(hand_keys)
-        )
-    hand = {k: _distribution(hand_spec.get(k), source, f"hand.{k}") for k in hand_keys}
+    hand_spec, hand = _distributions(data, "hand", hand_keys, "passive_share", source)
     passive_share = _share_or_number(
         hand_spec.get("passive_share", 0.0), source, "hand.passive_share", "a share in [0, 1]",
         lambda v: 0 <= v <= 1,
