@@ -32,11 +32,14 @@ def classify(exc: BaseException) -> tuple[ExitCode, str]:
         return ExitCode.INTERRUPTED, str(exc)
     if isinstance(exc, StudyError):
         return exc.exit_code, str(exc)
-    if type(exc).__name__ == "BackendUnavailable":
+    from quadshake_cli.hal.go1.settings import ConfigError
+    from quadshake_cli.hal.robot import BackendUnavailable, GraspTimeout, RobotFault
+
+    if isinstance(exc, BackendUnavailable):
         return ExitCode.BACKEND_UNAVAILABLE, str(exc)
-    if type(exc).__name__ in ("ConfigError", "CohortError"):
+    if isinstance(exc, ConfigError):
         return ExitCode.INVALID_CONFIG, str(exc)
-    if type(exc).__name__ in ("RobotFault", "GraspTimeout"):
+    if isinstance(exc, RobotFault | GraspTimeout):
         return ExitCode.ERROR, str(exc)
     return (
         ExitCode.ERROR,
