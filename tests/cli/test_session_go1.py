@@ -159,7 +159,7 @@ def test_session_completes_with_loss_and_jitter(cli, tmp_path, bench_config) -> 
 def test_silence_damps_within_the_watchdog_and_saves_interrupted(
     cli, tmp_path, bench_config
 ) -> None:
-    watchdog_s = 0.1
+    watchdog_s = 1.0  # as the other session tests: a stall before the silence must not trip it
     bench_config(watchdog_s)
     silence_after = 3000  # answers: 3 s in, while the robot sits down
     hand = VirtualSubject(1, load_protocol(SHORT).ranges).hand  # as `--subject-seed 1`

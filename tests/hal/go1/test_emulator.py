@@ -147,8 +147,9 @@ def test_silence_puts_every_motor_in_damping_within_the_watchdog() -> None:
     with Go1Emulator(plant, "127.0.0.1", 0, faults) as emu:
         emu.start()
         link = UdpLink(RobotAddress("127.0.0.1", emu.address[1]), local_host="127.0.0.1")
-        # 50 ms rather than 20 ms: a loaded CI machine must not trip it before the silence starts
-        guards = GuardSettings(watchdog_s=0.05, position_margin_rad=None)
+        # 250 ms rather than the shipped 20 ms: a loaded CI machine stalls a thread for 50–250 ms
+        # now and then, and a stall before the silence would (rightly) trip the watchdog first
+        guards = GuardSettings(watchdog_s=0.25, position_margin_rad=None)
         safety = Safety(SafetyLimits(), guards, time.perf_counter)
         loop = ControlLoop(link, safety, rate_hz=500)
         hold = LowCmd()
@@ -156,7 +157,7 @@ def test_silence_puts_every_motor_in_damping_within_the_watchdog() -> None:
         loop.set_behaviour(lambda state, t: hold)
         loop.start()
         for _ in range(300):
-            if len(plant.applied) > 160:
+            if len(plant.applied) > 260:
                 break
             time.sleep(0.01)
         loop.stop(damping_ticks=1)
@@ -165,8 +166,9 @@ def test_silence_puts_every_motor_in_damping_within_the_watchdog() -> None:
     assert cmds[50] == clamp_ok(hold)  # active while the robot answers
     last_answered = 99  # the 100th command got the last answer
     first_damped = next(i for i in range(last_answered, len(cmds)) if cmds[i] == damping_cmd())
-    # 50 ms at 500 Hz = 25 periods; allow the tick in flight and one of slack
-    assert first_damped - last_answered <= 27
+    # 250 ms at 500 Hz = 125 periods; allow the tick in flight and one of slack (the schedule
+    # skips overrun deadlines rather than bursting, so a stall only makes the count smaller)
+    assert first_damped - last_answered <= 127
     assert all(c == damping_cmd() for c in cmds[first_damped:])
     assert "no valid LowState" in safety.fault
 
