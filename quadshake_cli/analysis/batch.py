@@ -1,4 +1,5 @@
-"""Metrics of many Recording CSVs, spread over worker processes (one handshake per task)."""
+"""Metrics of many Recording CSVs, spread over worker processes (one handshake per task), and the
+same worker pool for any list of independent tasks (the report's figures)."""
 
 from __future__ import annotations
 
@@ -6,8 +7,11 @@ import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TypeVar
 
-from quadshake_cli.analysis.handshake_metrics import RecordingError, recording_metrics
+from quadshake_cli.analysis.handshake_metrics import RecordingError, preload, recording_metrics
+
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -63,21 +67,52 @@ def analyse_files(
         if while_waiting is not None:
             while_waiting()
         return [_run(job, fs) for job in jobs]
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
     from quadshake_cli.analysis.dtw import kernel_available
 
     kernel_available()  # build the kernel once here, not in every worker at the same time
-    # ~4 chunks per worker: few round trips, and the last chunks are short enough to balance
-    size = max(1, -(-len(jobs) // (4 * workers)))
+    preload()  # and import scipy.signal once, before the workers fork
+    # ~16 chunks per worker: few round trips, and the last ones short enough (~0.5 s for a
+    # 25-subject study) that the workers finish together
+    size = max(1, -(-len(jobs) // (16 * workers)))
     chunks = [jobs[i : i + size] for i in range(0, len(jobs), size)]
-    # fork (where available) starts a worker in ~10 ms with numpy and the kernel already loaded;
-    # spawn re-imports everything in every worker (~0.5 s CPU each)
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("fork" if "fork" in methods else None)
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+    with worker_pool(workers) as pool:
         futures = [pool.submit(_run_chunk, chunk, fs) for chunk in chunks]
         if while_waiting is not None:
             while_waiting()
         return [outcome for future in futures for outcome in future.result()]
+
+
+def worker_pool(workers: int):
+    """A ProcessPoolExecutor of ``workers`` processes, forked where the platform allows: fork
+    starts a worker in ~10 ms with everything this process imported (numpy, the DTW kernel,
+    matplotlib) already loaded; spawn re-imports everything in every worker (~0.5 s CPU each)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("fork" if "fork" in methods else None)
+    return ProcessPoolExecutor(max_workers=workers, mp_context=context)
+
+
+def _call(task: Callable[[], T]) -> T:
+    return task()
+
+
+def run_parallel(
+    tasks: Sequence[Callable[[], T]],
+    workers: int | None = None,
+    while_waiting: Callable[[], None] | None = None,
+) -> list[T]:
+    """Each task's result, in order. tasks: picklable callables without arguments (module-level
+    functions or functools.partial of them). workers = 1 runs them here, after while_waiting;
+    otherwise while_waiting runs in this process while the workers run the tasks."""
+    workers = default_workers() if workers is None else max(1, int(workers))
+    if workers == 1 or len(tasks) < 2:
+        if while_waiting is not None:
+            while_waiting()
+        return [task() for task in tasks]
+    with worker_pool(min(workers, len(tasks))) as pool:
+        futures = [pool.submit(_call, task) for task in tasks]
+        if while_waiting is not None:
+            while_waiting()
+        return [future.result() for future in futures]

@@ -51,6 +51,13 @@ class RecordingError(ValueError):
     """A recording cannot be analysed (missing columns, no shaking window, bad values)."""
 
 
+def preload() -> None:
+    """Import what the metrics import lazily (pandas, scipy.signal: ~1.5 s), so that workers
+    forked afterwards inherit them instead of each importing them again."""
+    import pandas  # noqa: F401
+    import scipy.signal  # noqa: F401
+
+
 def read_recording(path: Path):
     """The columns of a Recording CSV that the metrics need, as a DataFrame.
 

@@ -292,10 +292,15 @@ def plv(robot: np.ndarray, human: np.ndarray, fs: float) -> tuple[float, float]:
     r, h = _detrend(robot), _detrend(human)
     if float(np.std(r)) < FLAT_M or float(np.std(h)) < FLAT_M:
         return float("nan"), float("nan")
-    phase_r = np.angle(hilbert(_bandpass(r, fs)))
-    phase_h = np.angle(hilbert(_bandpass(h, fs)))
     sl = slice(trim, robot.shape[0] - trim)
-    mean = np.mean(np.exp(1j * (phase_r[sl] - phase_h[sl])))
+    za = hilbert(_bandpass(r, fs))[sl]
+    zb = hilbert(_bandpass(h, fs))[sl]
+    # e^{i(φr − φh)} as the unit phasor of za·conj(zb): no angle() and exp() per sample
+    product = za * np.conj(zb)
+    magnitude = np.abs(product)
+    if not np.all(magnitude > 0):  # a sample with no analytic amplitude has no phase
+        return float("nan"), float("nan")
+    mean = np.mean(product / magnitude)
     return float(np.abs(mean)), float(np.angle(mean))
 
 

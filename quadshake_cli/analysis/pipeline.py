@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -67,30 +69,53 @@ def write_belief_figures(data, out_dir: Path) -> list[Path]:
     return list(figures.belief_evolution(data.beliefs, Path(out_dir) / "beliefs"))
 
 
-def write_figures(data, out_dir: Path, samples: int = 3, beliefs: bool = True) -> list[Path]:
-    """Belief evolution (unless beliefs=False), sample handshakes, correlation heatmap,
-    satisfaction, distributions."""
+def _sample_figure(csv: str, path: Path, title: str) -> Path:
     import pandas as pd
 
     from quadshake_cli.analysis import figures
+
+    return figures.sample_handshake(pd.read_csv(csv), path, title=title)
+
+
+def _correlation_figure(handshakes, subjects, path: Path) -> Path:
+    from quadshake_cli.analysis import figures
     from quadshake_cli.analysis.correlation import correlation_matrix, labels
 
+    short = {k: v.split(" [")[0] for k, v in labels().items()}
+    return figures.correlation_heatmap(correlation_matrix(handshakes, subjects), path, short)
+
+
+def figure_tasks(data, out_dir: Path, samples: int = 3) -> list[Callable[[], Path]]:
+    """The figures that need the metrics, one picklable task each (for batch.run_parallel):
+    distributions, correlation heatmap (3 subjects or more), sample handshakes, satisfaction."""
+    from quadshake_cli.analysis import figures
+
     out_dir = Path(out_dir)
-    paths = write_belief_figures(data, out_dir) if beliefs else []
+    # the slowest first (~0.4 s each), so the workers finish together
+    tasks: list[Callable[[], Path]] = [
+        partial(figures.metric_distributions, data.handshakes, out_dir / "metrics.png")
+    ]
+    if len(data.subjects) >= 3:
+        path = out_dir / "correlation.png"
+        tasks.append(partial(_correlation_figure, data.handshakes, data.subjects, path))
     for n, (label, row) in enumerate(sample_handshakes(data.handshakes, samples), start=1):
-        frame = pd.read_csv(row["csv"])
         title = (
             f"{label}: subject {row['subject']} {row['trial_id']}{row['slot']} "
             f"{{{row['amplitude_cm']:g} cm, {row['frequency_hz']:g} Hz, {row['stiffness']:g}}}"
         )
-        paths.append(figures.sample_handshake(frame, out_dir / f"sample_{n}.png", title=title))
-    if len(data.subjects) >= 3:
-        corr = correlation_matrix(data.handshakes, data.subjects)
-        short = {k: v.split(" [")[0] for k, v in labels().items()}
-        paths.append(figures.correlation_heatmap(corr, out_dir / "correlation.png", short))
-    paths.append(figures.satisfaction_bars(data.subjects, out_dir / "satisfaction.png"))
-    paths.append(figures.metric_distributions(data.handshakes, out_dir / "metrics.png"))
-    return paths
+        tasks.append(partial(_sample_figure, row["csv"], out_dir / f"sample_{n}.png", title))
+    tasks.append(partial(figures.satisfaction_bars, data.subjects, out_dir / "satisfaction.png"))
+    return tasks
+
+
+def write_figures(
+    data, out_dir: Path, samples: int = 3, beliefs: bool = True, workers: int | None = 1
+) -> list[Path]:
+    """Belief evolution (unless beliefs=False), then the figure_tasks (on ``workers`` processes)."""
+    from quadshake_cli.analysis.batch import run_parallel
+
+    paths = write_belief_figures(data, out_dir) if beliefs else []
+    return paths + run_parallel(figure_tasks(data, out_dir, samples), workers)
 
 
 def analyze(
@@ -107,10 +132,13 @@ def analyze(
     """Load the sessions, compute every metric, write handshakes.csv, subjects.csv, the tables
     (tables.md, tables.tex and one file per table) and the figures into out_dir.
 
-    The belief figures are drawn in this process while the workers compute the metrics.
+    The belief figures are drawn in this process while the workers compute the metrics; the other
+    figures are drawn by workers while this process writes the CSVs and the tables.
     timings: if given, filled with wall seconds per phase ("load + metrics" includes the belief
-    figures drawn meanwhile, also timed alone as "belief figures"; "csv", "tables", "figures").
+    figures drawn meanwhile, also timed alone as "belief figures"; "figures" includes "csv" and
+    "tables", done meanwhile and also timed alone).
     """
+    from quadshake_cli.analysis.batch import run_parallel
     from quadshake_cli.analysis.loader import load_sessions
     from quadshake_cli.analysis.report import study_tables, write_tables
 
@@ -119,11 +147,12 @@ def analyze(
     out_dir.mkdir(parents=True, exist_ok=True)
     belief_paths: list[Path] = []
 
-    def beliefs_meanwhile(partial) -> None:
-        if figures and partial.beliefs:
+    def meanwhile(partial_data) -> None:
+        if figures and partial_data.beliefs:
             t = time.perf_counter()
-            belief_paths.extend(write_belief_figures(partial, out_dir))
+            belief_paths.extend(write_belief_figures(partial_data, out_dir))
             clock["belief figures"] = time.perf_counter() - t
+        import scipy.stats  # noqa: F401  the tables' statistics: ~1 s to import, done meanwhile
 
     t0 = time.perf_counter()
     data = load_sessions(
@@ -132,7 +161,7 @@ def analyze(
         include_incomplete=include_incomplete,
         subjects=subjects,
         workers=workers,
-        while_computing=beliefs_meanwhile,
+        while_computing=meanwhile,
     )
     t1 = time.perf_counter()
     clock["load + metrics"] = t1 - t0
@@ -143,19 +172,29 @@ def analyze(
         n_handshakes=len(data.handshakes),
         n_subjects=len(data.subjects),
     )
-    result.files.append(_write_csv(data.handshakes, out_dir / "handshakes.csv"))
-    result.files.append(_write_csv(data.subjects, out_dir / "subjects.csv"))
-    result.files.extend(belief_paths)
-    t2 = time.perf_counter()
-    clock["csv"] = t2 - t1
+
+    def csv_and_tables() -> None:
+        t = time.perf_counter()
+        result.files.append(_write_csv(data.handshakes, out_dir / "handshakes.csv"))
+        result.files.append(_write_csv(data.subjects, out_dir / "subjects.csv"))
+        result.files.extend(belief_paths)
+        clock["csv"] = time.perf_counter() - t
+        if data.handshakes.empty:
+            return
+        t = time.perf_counter()
+        result.tables = study_tables(data.handshakes, data.subjects)
+        result.files.extend(write_tables(result.tables, out_dir))
+        clock["tables"] = time.perf_counter() - t
+
     if data.handshakes.empty:
+        csv_and_tables()
         result.warnings.append(f"no session to analyse in {sessions_dir}")
         return result
-    result.tables = study_tables(data.handshakes, data.subjects)
-    result.files.extend(write_tables(result.tables, out_dir))
-    t3 = time.perf_counter()
-    clock["tables"] = t3 - t2
-    if figures:
-        result.files.extend(write_figures(data, out_dir, beliefs=False))
-        clock["figures"] = time.perf_counter() - t3
+    if not figures:
+        csv_and_tables()
+        return result
+    t2 = time.perf_counter()
+    figure_paths = run_parallel(figure_tasks(data, out_dir), workers, while_waiting=csv_and_tables)
+    result.files.extend(figure_paths)
+    clock["figures"] = time.perf_counter() - t2
     return result

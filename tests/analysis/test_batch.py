@@ -48,3 +48,19 @@ def test_while_waiting_runs_once_in_this_process_and_results_still_come(files, w
     assert calls == [os.getpid()]
     assert [o.error for o in out] == [None, None, None]
     assert out[0].metrics["dtw_m"] > 0
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_run_parallel_keeps_order_and_overlaps_the_callers_work(workers):
+    import functools
+    import os
+
+    from quadshake_cli.analysis.batch import run_parallel
+
+    calls = []
+    tasks = [functools.partial(pow, 3, k) for k in range(5)] + [os.getpid]
+    out = run_parallel(tasks, workers, while_waiting=lambda: calls.append(os.getpid()))
+    assert out[:5] == [1, 3, 9, 27, 81]
+    assert calls == [os.getpid()]
+    # with a pool the tasks ran in other processes, without one in this process
+    assert (out[5] != os.getpid()) == (workers > 1)

@@ -11,11 +11,16 @@ from quadshake_cli.analysis.synthetic_study import write_synthetic_study
 
 
 @pytest.fixture(scope="module")
-def result(tmp_path_factory):
+def sessions_root(tmp_path_factory):
     root = tmp_path_factory.mktemp("sessions")
     write_synthetic_study(root, 3, np.random.default_rng(4), training_pairs=2, validation_pairs=1)
+    return root
+
+
+@pytest.fixture(scope="module")
+def result(sessions_root, tmp_path_factory):
     out = tmp_path_factory.mktemp("report")
-    return analyze(root, out, include_pilot=True, workers=1), out
+    return analyze(sessions_root, out, include_pilot=True, workers=1), out
 
 
 def test_csvs_tables_and_figures_are_written(result):
@@ -61,3 +66,14 @@ def test_sample_handshakes_pick_lowest_and_highest_dtw():
     )
     picks = sample_handshakes(frame)
     assert [row["dtw_m"] for _, row in picks] == [1.0, 9.0, 5.0]
+
+
+def test_figures_drawn_by_workers_are_the_same_files_and_numbers(result, sessions_root, tmp_path):
+    res, out = result
+    pooled = analyze(sessions_root, tmp_path / "pooled", include_pilot=True, workers=2)
+    names = sorted(p.relative_to(out).as_posix() for p in res.files)
+    assert sorted(p.relative_to(tmp_path / "pooled").as_posix() for p in pooled.files) == names
+    assert all(p.stat().st_size > 0 for p in pooled.files)
+    a = pd.read_csv(out / "handshakes.csv").drop(columns="csv")
+    b = pd.read_csv(tmp_path / "pooled" / "handshakes.csv").drop(columns="csv")
+    pd.testing.assert_frame_equal(a, b)
