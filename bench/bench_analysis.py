@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -109,6 +110,14 @@ def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
         out["total (analyze)"] = total
         out["CPU s, main process"] = time.process_time() - cpu0
         out["CPU s, workers"] = (kids.ru_utime + kids.ru_stime) - (kids0.ru_utime + kids0.ru_stime)
+        # what a user waits for: a fresh process, imports included (~2 s of them)
+        t_cli = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-m", "quadshake_cli", "analyze", "--sessions-dir", str(root),
+             "--out", str(Path(tmp) / "report-cli"), "--include-pilot"],
+            check=True, capture_output=True, cwd=Path(__file__).resolve().parents[1],
+        )  # fmt: skip
+        out["quadshake analyze (CLI)"] = time.perf_counter() - t_cli
     return out
 
 
@@ -139,13 +148,16 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  {key:26} {study.pop(key):8.2f}")
     for key, value in study.items():
         print(f"  {key:26} {value:8.2f}" if value % 1 else f"  {key:26} {value:8.0f}")
-    total = study["total (analyze)"]
-    scaled = total * 825 / max(n, 1)
-    verdict = "meets" if scaled <= STUDY_TARGET_S else "MISSES"
-    print(
-        f"  {'825 handshakes, wall s':26} {scaled:8.2f}   target {STUDY_TARGET_S:.0f} s: {verdict}"
-        + ("" if n == 825 else f" (scaled from {n})")
-    )
+    for label, key in (
+        ("825 handshakes, wall s", "total (analyze)"),
+        ("  the CLI, fresh process", "quadshake analyze (CLI)"),
+    ):
+        scaled = study[key] * 825 / max(n, 1)
+        verdict = "meets" if scaled <= STUDY_TARGET_S else "MISSES"
+        print(
+            f"  {label:26} {scaled:8.2f}   target {STUDY_TARGET_S:.0f} s: {verdict}"
+            + ("" if n == 825 else f" (scaled from {n})")
+        )
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     cpu = study["CPU s, main process"] + study["CPU s, workers"]
     print(

@@ -28,9 +28,11 @@ def analyze_folder(
     include_pilot: bool = False,
     include_incomplete: bool = False,
     subjects: list[str] | None = None,
+    workers: int | None = None,
 ) -> None:
     """Analyse a sessions folder into out (CSVs, Markdown and LaTeX tables, figures) and print the
-    tables; warnings and left-out sessions are one line each on stderr."""
+    tables; warnings and left-out sessions are one line each on stderr. workers: processes for
+    the metrics and figures (None: one per CPU)."""
     from quadshake_cli.analysis.pipeline import analyze
     from quadshake_cli.study.errors import StudyError
 
@@ -42,6 +44,7 @@ def analyze_folder(
         include_pilot=include_pilot,
         include_incomplete=include_incomplete,
         subjects=subjects or None,
+        workers=workers,
     )
     for warning in result.warnings:
         if result.n_handshakes or not warning.startswith("no session to analyse"):
@@ -75,6 +78,11 @@ def analyze(
         False, "--include-interrupted", help="Include interrupted sessions."
     ),
     subject: list[str] = typer.Option([], "--subject", help="Only these subjects (repeatable)."),
+    workers: int = typer.Option(
+        None, "--workers", min=1, help="Processes for metrics and figures (default: one per CPU)."
+    ),
 ) -> None:
     """Compute the study's metrics, tables and figures from the records."""
-    analyze_folder(env_of(ctx), sessions_dir, out, include_pilot, include_interrupted, subject)
+    analyze_folder(
+        env_of(ctx), sessions_dir, out, include_pilot, include_interrupted, subject, workers
+    )

@@ -103,7 +103,9 @@ def simulate(
     outcomes = run_study(env, p, c, subjects, out, _workers(workers), seed, scheduler)
     ok = sum(o.ok for o in outcomes)
     env.message(f"{ok} of {len(outcomes)} subjects complete; records in {out / 'sessions'}")
-    analyze_folder(env, out / "sessions", out / "report", include_pilot=True)
+    analyze_folder(
+        env, out / "sessions", out / "report", include_pilot=True, workers=_workers(workers)
+    )
     failed = [o.subject for o in outcomes if not o.ok]
     if failed:
         from quadshake_cli.study.errors import StudyError

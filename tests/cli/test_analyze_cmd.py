@@ -43,3 +43,16 @@ def test_analyze_without_sessions_is_one_clear_line(cli, tmp_path: Path):
     (tmp_path / "empty").mkdir()
     r = cli("analyze", "--sessions-dir", str(tmp_path / "empty"), "--out", str(tmp_path / "o"))
     assert r.code == 1 and "no session to analyse" in r.err and len(r.err.strip().splitlines()) == 1
+
+
+def test_analyze_workers_option(cli, tmp_path: Path):
+    sessions = tmp_path / "sessions"
+    write_synthetic_study(
+        sessions, 1, np.random.default_rng(2), training_pairs=2, validation_pairs=1
+    )
+    r = cli("analyze", "--sessions-dir", str(sessions), "--out", str(tmp_path / "o"),
+            "--include-pilot", "--workers", "1")  # fmt: skip
+    assert r.code == 0, r.err
+    assert "analysed 1 subject(s), 7 handshakes" in r.err
+    r = cli("analyze", "--sessions-dir", str(sessions), "--workers", "0")
+    assert r.code == 2 and "--workers" in r.err and "Traceback" not in r.err
