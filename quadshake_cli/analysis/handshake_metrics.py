@@ -58,18 +58,32 @@ def preload() -> None:
     import scipy.signal  # noqa: F401
 
 
-def read_recording(path: Path):
+def read_recording(path: Path, window: str | None = "shaking"):
     """The columns of a Recording CSV that the metrics need, as a DataFrame.
 
-    Tokenizing the whole file dominates (~3 ms for 3800 rows × 27 columns even for one column);
-    a list of columns converts only those (~5 % faster than a callable, which also reads them)."""
+    window: keep only the rows from the first to the last one in this state (the metrics use no
+    others), found in the raw bytes before parsing; None keeps every row. Parsing is what costs
+    (~1 µs per row even for one column: pandas tokenizes every field), and a simulated handshake
+    spends over half its rows waiting for the grasp, so the window halves the cost. A list of
+    columns converts only those (~5 % faster than a callable, which also reads them)."""
+    import io
+
     import pandas as pd
 
     try:
-        with open(path, "rb") as fh:
-            header = fh.readline().decode("utf-8", "replace").strip().split(",")
+        raw = Path(path).read_bytes()
+        header_end = raw.find(b"\n") + 1
+        header = raw[:header_end].decode("utf-8", "replace").strip().split(",")
         wanted = [c for c in header if c in USED_COLUMNS]
-        return pd.read_csv(path, usecols=wanted, engine="c")
+        body = raw[header_end:] if header_end else b""
+        if window is not None and "state" in header[1:-1]:  # an inner column: ",state,"
+            tag = f",{window},".encode()
+            first = body.find(tag)
+            if first >= 0:
+                last = body.rfind(tag)
+                stop = body.find(b"\n", last)
+                body = body[body.rfind(b"\n", 0, first) + 1 : len(body) if stop < 0 else stop + 1]
+        return pd.read_csv(io.BytesIO(raw[:header_end] + body), usecols=wanted, engine="c")
     except (OSError, ValueError, pd.errors.ParserError) as exc:
         raise RecordingError(f"{path}: cannot read recording CSV ({exc})") from exc
 

@@ -113,3 +113,21 @@ def test_nan_in_the_measured_foot_is_refused():
     frame.loc[1000, "z_m"] = np.nan
     with pytest.raises(RecordingError, match="z_m"):
         handshake_metrics(frame)
+
+
+def test_reading_only_the_shaking_rows_changes_no_metric(tmp_path):
+    rng = np.random.default_rng(8)
+    frame = synthetic_frame(4.0, 1.6, 90.0, ToyHand(0.04, 1.7, 0.1), rng)
+    path = tmp_path / "T04A.csv"
+    Recording.from_frame(frame).save_csv(path)
+    shaking = int((frame["state"] == "shaking").sum())
+    window, whole = read_recording(path), read_recording(path, window=None)
+    assert len(whole) == len(frame) and len(window) == shaking < len(frame)
+    assert set(window["state"]) == {"shaking"}
+    a, b = handshake_metrics(window), handshake_metrics(whole)
+    assert all(a[k] == b[k] or (a[k] != a[k] and b[k] != b[k]) for k in METRIC_KEYS)
+    idle = tmp_path / "T05A.csv"  # never shook: read whole, refused by the metrics by name
+    Recording.from_frame(frame[frame["state"] != "shaking"]).save_csv(idle)
+    assert len(read_recording(idle)) == len(frame) - shaking
+    with pytest.raises(RecordingError, match="T05A.csv.*shaking window has 0 samples"):
+        recording_metrics(idle)
