@@ -131,7 +131,7 @@ def test_delay_and_silence() -> None:
         for _ in range(8):
             t = time.perf_counter()
             link.send(LowCmd())
-            got = link.wait(0.05)
+            got = link.wait(0.3)  # generous: a loaded machine may deliver late, never early
             delays.append(None if got is None else time.perf_counter() - t)
         link.close()
     assert all(d is not None and d >= 0.004 for d in delays[:5])

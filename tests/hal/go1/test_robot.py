@@ -32,9 +32,10 @@ def emulator(faults: Faults | None = None, hand: bool = True) -> Go1Emulator:
 
 
 # The emulator runs in this process (sharing its GIL) on a 2-core machine that other test suites
-# load too: a 20 ms watchdog trips on scheduling stalls here. Its window is tested tightly in
-# test_emulator.py; these tests are about whole handshakes.
-GUARDS = GuardSettings(watchdog_s=0.25)
+# load too: a 20 ms watchdog trips on scheduling stalls here, and CI saw stalls over 100 ms. Its
+# window is tested in test_emulator.py and on a fake clock in test_safety.py; these tests are about
+# whole handshakes.
+GUARDS = GuardSettings(watchdog_s=1.0)
 
 
 def robot(port: int) -> Go1Robot:
