@@ -73,9 +73,13 @@ def run(argv: list[str], env: Environment) -> int:
     except aborts:
         print("quadshake: interrupted", file=err)
         return ExitCode.INTERRUPTED
+    except click_exc.UsageError as exc:  # one line, like every other expected error
+        command = exc.ctx.command_path if exc.ctx is not None else "quadshake"
+        print(f"quadshake: {exc.format_message()} (see '{command} --help')", file=err)
+        return ExitCode.USAGE
     except click_exc.ClickException as exc:
         exc.show(file=err)
-        return ExitCode.USAGE if isinstance(exc, click_exc.UsageError) else ExitCode.ERROR
+        return ExitCode.ERROR
     except Exception as exc:
         if env.debug:
             raise

@@ -16,7 +16,9 @@ app = typer.Typer(
 )
 
 COHORT = typer.Option("default", "--cohort", help="Cohort name (cohorts/) or YAML file.")
-WORKERS = typer.Option(None, "--workers", help="Local worker processes (default: CPU count).")
+WORKERS = typer.Option(
+    None, "--workers", min=1, help="Local worker processes (default: CPU count)."
+)
 SEED = typer.Option(0, "--seed", help="Seed of the cohort draw (same seed, same subjects).")
 SCHEDULER = typer.Option(
     None, "--scheduler", help="Run on a Dask cluster at tcp://HOST:PORT (quadshake[cluster])."

@@ -47,6 +47,18 @@ def test_list_shows_the_shipped_protocols(cli):
 def test_usage_errors_exit_2(cli):
     assert cli("protocol", "frobnicate").code == 2
     assert cli("--no-such-flag").code == 2
+    # one line each, naming what is wrong and where the help is
+    for argv, what in (
+        (("analyze", "--workers", "0"), "'--workers': Input should be greater than or equal to 1"),
+        (("session", "start"), "Missing option '--subject'"),
+        (("protocol", "frobnicate"), "No such command 'frobnicate'"),
+    ):
+        r = cli(*argv)
+        assert r.code == 2 and r.err.count("\n") == 1, r.err
+        assert r.err.startswith("quadshake: ") and what in r.err
+        assert (
+            f"(see 'quadshake {' '.join(argv[:1])}" in r.err or "(see 'quadshake --help')" in r.err
+        )
 
 
 def test_version_and_fast_help():
