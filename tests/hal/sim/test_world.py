@@ -52,3 +52,41 @@ def test_roll_pitch_sign() -> None:
     roll, pitch = roll_pitch((0.0, math.sin(half), 0.0, math.cos(half)))
     assert roll == pytest.approx(0.0, abs=1e-12)
     assert pitch == pytest.approx(math.radians(-20))
+
+
+def test_motor_level_joint_pd_is_the_python_joint_pd_bit_for_bit() -> None:
+    """hold_joints (PyBullet's pdControlPlugin, in C) against the same law in Python, from the
+    same state: every joint angle and rate agrees exactly for 300 steps; after release_joints
+    the legs are no longer held."""
+    from quadshake_cli.hal.sim.posture import GO1_TORQUE_LIMITS_12
+
+    q0 = [0.0, 0.8, -1.6, 0.05, 0.9, -1.7, -0.05, 1.0, -1.9, 0.05, 1.0, -1.9]
+    target = [0.0, 0.6, -1.3, -0.05, 0.7, -1.4, 0.0, 0.8, -1.6, 0.0, 0.8, -1.6]
+    kp, kd, joints = 100.0, 2.0, range(12)
+    worlds = [SimWorld(), SimWorld()]
+    try:
+        python_pd, motor_pd = worlds
+        for w in worlds:
+            w.reset(q0, (0.0, 0.0, 0.6))  # in the air: the PD alone moves the legs
+        motor_pd.hold_joints(joints, target, kp, kd, GO1_TORQUE_LIMITS_12)
+        for _ in range(300):
+            q, dq = python_pd.joint_states()
+            tau = []
+            for i in joints:
+                t = kp * (target[i] - q[i]) - kd * dq[i]
+                lim = GO1_TORQUE_LIMITS_12[i]
+                tau.append(-lim if t < -lim else (lim if t > lim else t))
+            python_pd.step(tau)
+            motor_pd.step([0.0] * 12)
+        assert motor_pd.joint_states() == python_pd.joint_states()
+        q, _ = motor_pd.joint_states()
+        held = max(abs(q[i] - target[i]) for i in joints)
+        assert held < 0.2  # it did hold them (the robot fell and landed meanwhile)
+        motor_pd.release_joints(joints)
+        for _ in range(300):
+            motor_pd.step([0.0] * 12)
+        q, _ = motor_pd.joint_states()
+        assert max(abs(q[i] - target[i]) for i in joints) > 2 * held  # limp: gravity takes them
+    finally:
+        for w in worlds:
+            w.close()
