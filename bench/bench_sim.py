@@ -4,10 +4,8 @@
 
 Rows:
 * raw stepping — restoreState(sitting), then replay the handshake's logged commands: per step only
-  setJointMotorControlArray (the FR leg's torques) + applyExternalForce + stepSimulation(), the
-  supporting legs held by the same motor-level PD as in the handshake. PyBullet is deterministic,
-  so this is the physics of exactly the same states and contacts, without control, hand or
-  recording.
+  setJointMotorControlArray + applyExternalForce + stepSimulation(). PyBullet is deterministic, so
+  this is the physics of exactly the same states and contacts, without control, hand or recording.
 * handshake — restoreState(sitting) then SimRobot.perform(): wait for the virtual hand's grasp,
   3 s of shaking, 1 s of return, with the Cartesian PD, grasp detector, hand and Recording.
 Both are timed interleaved (median of the repeats), so machine load hits them alike.
@@ -38,15 +36,11 @@ from quadshake_cli.handshake.params import Handshake  # noqa: E402
 
 
 def replay_steps_per_s(robot: SimRobot, state: int, log: list[tuple]) -> tuple[float, float]:
-    """Raw stepping of the same handshake: restore the sitting state, hold the supporting legs with
-    the same motor-level PD as the handshake, then per step only send the logged FR torques (and
-    hand force) and call stepSimulation(). PyBullet is deterministic, so this retraces the
-    handshake's exact states and contacts. (wall, CPU) steps per second."""
-    from quadshake_cli.hal.sim.posture import GO1_TORQUE_LIMITS_12
-    from quadshake_cli.hal.sim.robot import SUPPORT_JOINTS
-
+    """Raw stepping of the same handshake: restore the sitting state, then per step only send the
+    logged torques (and hand force) and call stepSimulation(). PyBullet is deterministic, so this
+    retraces the handshake's exact states and contacts. (wall, CPU) steps per second."""
     w = robot.world
-    pb, cid, body, joints = w.pb, w.cid, w.robot, w.joints[:3]
+    pb, cid, body, joints = w.pb, w.cid, w.robot, w.joints
     calf = w.calf_link["FR"]
     mode, frame = pb.TORQUE_CONTROL, pb.WORLD_FRAME
     set_motors, apply_force, step = (
@@ -55,19 +49,13 @@ def replay_steps_per_s(robot: SimRobot, state: int, log: list[tuple]) -> tuple[f
         pb.stepSimulation,
     )
     w.restore(state)
-    ps = robot.pose_settings
-    w.hold_joints(
-        SUPPORT_JOINTS, robot.poses.paw, ps.kp_nm_per_rad, ps.kd_nms_per_rad, GO1_TORQUE_LIMITS_12
-    )
     t0, c0 = time.perf_counter(), time.process_time()
     for tau, force, point in log:
         set_motors(body, joints, mode, forces=tau, physicsClientId=cid)
         if force is not None:
             apply_force(body, calf, force, point, frame, physicsClientId=cid)
         step(physicsClientId=cid)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-    w.release_joints(SUPPORT_JOINTS)
-    return len(log) / wall, len(log) / cpu
+    return len(log) / (time.perf_counter() - t0), len(log) / (time.process_time() - c0)
 
 
 def speed(repeats: int) -> dict[str, float]:

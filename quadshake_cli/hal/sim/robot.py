@@ -2,8 +2,7 @@
 
 The FR leg runs the shared handshake core (state machine → Cartesian PD → grasp detector on the
 commanded torques, which PyBullet does not report in torque mode); the other legs hold the sitting
-pose under joint PD — during a handshake PyBullet's motor layer computes it (SimWorld.hold_joints,
-the same law bit for bit, none of our Python per step). Everything steps at 1 kHz.
+pose under joint PD. Everything steps at the controller's rate (1 kHz).
 """
 
 from __future__ import annotations
@@ -46,8 +45,6 @@ from quadshake_cli.handshake.state_machine import (
 HAND_REST_OFFSET_M = (0.30, -0.05, -0.25)
 #: Control steps between two checks of the base roll (the pitch is checked every step).
 GUARD_STEPS = 10
-#: FL, RR, RL (indices into the 12 joints): held at the sitting pose during a handshake.
-SUPPORT_JOINTS = range(3, 12)
 _STATE_INDEX = {name: i for i, name in enumerate(STATES)}
 
 
@@ -241,7 +238,6 @@ class SimRobot:
 
     def _damp(self, steps: int = 200) -> None:
         w = self.world
-        w.release_joints(SUPPORT_JOINTS)
         for _ in range(steps):
             _, dq = w.joint_states()
             w.step([-2.0 * d for d in dq])
@@ -259,23 +255,6 @@ class SimRobot:
     def _run(
         self, handshake: Handshake, on_state: StateListener | None, free_air: bool = False
     ) -> Recording:
-        """One handshake with the supporting legs held by the motor-level joint PD."""
-        ps = self.pose_settings
-        self.world.hold_joints(
-            SUPPORT_JOINTS,
-            self.poses.paw,
-            ps.kp_nm_per_rad,
-            ps.kd_nms_per_rad,
-            GO1_TORQUE_LIMITS_12,
-        )
-        try:
-            return self._shake(handshake, on_state, free_air)
-        finally:
-            self.world.release_joints(SUPPORT_JOINTS)
-
-    def _shake(
-        self, handshake: Handshake, on_state: StateListener | None, free_air: bool = False
-    ) -> Recording:
         w = self.world
         pb, cid, body = w.pb, w.cid, w.robot
         ctrl = self.controller
@@ -288,7 +267,7 @@ class SimRobot:
         com = w.com_offset
         # foot = trunk COM + R (hip + p − com)
         hcx, hcy, hcz = hip[0] - com[0], hip[1] - com[1], hip[2] - com[2]
-        fr_joints = w.joints[:3]
+        joints = w.joints
         calf = w.calf_link["FR"]
         torque_mode, world_frame = pb.TORQUE_CONTROL, pb.WORLD_FRAME
         get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
@@ -351,6 +330,10 @@ class SimRobot:
         nan = math.nan
         t_wall0 = time.perf_counter()
         sim0 = self.sim_time_s
+        kp_s, kd_s = self.pose_settings.kp_nm_per_rad, self.pose_settings.kd_nms_per_rad
+        q_sit, lim = self.poses.paw, GO1_TORQUE_LIMITS_12
+        # supporting joints: (index, target rad, torque limit N·m)
+        support = tuple((i, q_sit[i], lim[i]) for i in range(3, 12))
         axis_fixed: tuple[float, float] | None = None
         log = self.command_log
         wait_target = sm.target()  # constant while waiting
@@ -359,7 +342,8 @@ class SimRobot:
             if stop.is_set():
                 self._damp()
                 raise RobotFault("stopped: the legs are damped")
-            s0, s1, s2 = get_states(body, fr_joints, physicsClientId=cid)
+            states = get_states(body, joints, physicsClientId=cid)
+            s0, s1, s2 = states[0], states[1], states[2]
             q_fr = (s0[0], s1[0], s2[0])
             dq_fr = (s0[1], s1[1], s2[1])
             pos, quat = get_pose(body, physicsClientId=cid)
@@ -378,7 +362,12 @@ class SimRobot:
             target = wait_target if state == WAITING else sm.target()
             p_d = target.p_d
             out = cartesian_pd(q_fr, dq_fr, p_d, target.stiffness, ctrl)
-            tq = out.tau  # the supporting legs' torques: PyBullet's motor-level PD (_run)
+            tq = out.tau
+            tau = [tq[0], tq[1], tq[2]]
+            for i, q_t, lm in support:
+                s = states[i]
+                t = kp_s * (q_t - s[0]) - kd_s * s[1]
+                tau.append(-lm if t < -lm else (lm if t > lm else t))
 
             t_s = step_i * dt
             if axis_fixed is None:
@@ -425,10 +414,10 @@ class SimRobot:
                         if hand_z0 is None:
                             hand_z0 = z
                         hand_z = hand_z0 + hand.ref[2] - hand.anchor[2]
-            set_motors(body, fr_joints, torque_mode, forces=tq, physicsClientId=cid)
+            set_motors(body, joints, torque_mode, forces=tau, physicsClientId=cid)
             step_sim(physicsClientId=cid)
             if log is not None:
-                log.append((tq, force, foot))
+                log.append((tau, force, foot))
             v = out.v
             add_row(
                 (

@@ -141,14 +141,6 @@ class SimWorld:
         #: trunk-COM offset in the trunk frame (m): base pose = trunk pose ∘ this offset
         self.com_offset = tuple(pb.getDynamicsInfo(self.robot, -1, physicsClientId=cid)[3])
         self._torque_mode = pb.TORQUE_CONTROL
-        # PyBullet's pdControlPlugin (linked into pybullet) runs a joint PD in C before every step
-        if pb.loadPlugin("pdControlPlugin", physicsClientId=cid) < 0:
-            from quadshake_cli.hal.robot import BackendUnavailable
-
-            self.close()
-            raise BackendUnavailable(
-                "this PyBullet build lacks its pdControlPlugin (pip install pybullet has it)"
-            )
 
     # -- state ------------------------------------------------------------------------------
     def reset(self, q: list[float], base_xyz: tuple[float, float, float]) -> None:
@@ -207,41 +199,6 @@ class SimWorld:
             (names.get(c[3], str(c[3])), tuple(c[6]), c[9])
             for c in pb.getContactPoints(self.robot, self.ground, physicsClientId=cid)
         ]
-
-    # -- motor-level joint PD ---------------------------------------------------------------
-    def hold_joints(self, indices, targets, kp: float, kd: float, limits) -> None:
-        """Hold joints (indices into the 12, see JOINTS) by a PD in PyBullet's motor layer until
-        :meth:`release_joints`: before every step, τ = kp (target − q) − kd q̇, clamped to
-        ±limit (N·m), with the state at the start of the step — the joint PD the supporting legs
-        ran in Python, computed in C (about 10 µs less Python per 1 ms step). It adds to the
-        torques sent with :meth:`step` for the same joints, so send those zeros (or none)."""
-        idx = list(indices)
-        self.pb.setJointMotorControlArray(
-            self.robot,
-            [self.joints[i] for i in idx],
-            self.pb.PD_CONTROL,
-            targetPositions=[targets[i] for i in idx],
-            targetVelocities=[0.0] * len(idx),
-            positionGains=[kp] * len(idx),
-            velocityGains=[kd] * len(idx),
-            forces=[limits[i] for i in idx],
-            physicsClientId=self.cid,
-        )
-
-    def release_joints(self, indices) -> None:
-        """End :meth:`hold_joints` for these joints (their PD gets a zero torque limit)."""
-        idx = list(indices)
-        self.pb.setJointMotorControlArray(
-            self.robot,
-            [self.joints[i] for i in idx],
-            self.pb.PD_CONTROL,
-            targetPositions=[0.0] * len(idx),
-            targetVelocities=[0.0] * len(idx),
-            positionGains=[0.0] * len(idx),
-            velocityGains=[0.0] * len(idx),
-            forces=[0.0] * len(idx),
-            physicsClientId=self.cid,
-        )
 
     # -- stepping ---------------------------------------------------------------------------
     def step(self, tau: list[float]) -> None:
