@@ -34,6 +34,9 @@ from quadshake_cli.hal.sim.hand import HandParams  # noqa: E402
 from quadshake_cli.hal.sim.robot import SimRobot  # noqa: E402
 from quadshake_cli.handshake.params import Handshake  # noqa: E402
 
+RTF_TARGET = 10.0  # issue 3: real-time factor of a 3 s handshake
+RATIO_TARGET = 0.7  # issue 3: of raw stepping of the same model
+
 
 def replay_steps_per_s(robot: SimRobot, state: int, log: list[tuple]) -> tuple[float, float]:
     """Raw stepping of the same handshake: restore the sitting state, then per step only send the
@@ -184,6 +187,15 @@ def main(argv: list[str] | None = None) -> int:
         f"simulating every step, {c['snapshot_s']:.2f} s from the ready snapshot "
         f"(x{c['full_s'] / c['snapshot_s']:.2f})"
     )
+    for what, rtf in (
+        ("every step simulated", s["loop"] / 1000),
+        ("as a session performs it (ready snapshot)", c["rec_s"] / c["snapshot_s"]),
+    ):
+        verdict = "meets" if rtf >= RTF_TARGET else "MISSES"
+        print(f"real-time factor, {what}: {rtf:.1f}   target {RTF_TARGET:g}: {verdict}")
+    ratio = s["loop_cpu"] / s["raw_cpu"]
+    verdict = "meets" if ratio >= RATIO_TARGET else "MISSES"
+    print(f"ratio to raw stepping (CPU): {ratio:.2f}   target {RATIO_TARGET:g}: {verdict}")
     if not args.quick:
         p = posture(33, seed=7)
         print(
