@@ -98,7 +98,9 @@ def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
         cpu0 = time.process_time()
         kids0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t_start = time.perf_counter()
-        result = analyze(root, Path(tmp) / "report", include_pilot=True, timings=timings)
+        result = analyze(
+            root, Path(tmp) / "report", include_pilot=True, timings=timings, cache=False
+        )
         total = time.perf_counter() - t_start
         kids = resource.getrusage(resource.RUSAGE_CHILDREN)
         out["handshakes"] = float(result.n_handshakes)
@@ -114,7 +116,7 @@ def bench_study(quick: bool, sessions: Path | None) -> dict[str, float]:
         t_cli = time.perf_counter()
         subprocess.run(
             [sys.executable, "-m", "quadshake_cli", "analyze", "--sessions-dir", str(root),
-             "--out", str(Path(tmp) / "report-cli"), "--include-pilot"],
+             "--out", str(Path(tmp) / "report-cli"), "--include-pilot", "--no-cache"],
             check=True, capture_output=True, cwd=Path(__file__).resolve().parents[1],
         )  # fmt: skip
         out["quadshake analyze (CLI)"] = time.perf_counter() - t_cli

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TypeVar
 
 from quadshake_cli.analysis.handshake_metrics import RecordingError, preload, recording_metrics
+from quadshake_cli.analysis.metrics_cache import MetricsCache, entry_key
 
 T = TypeVar("T")
 
@@ -55,13 +56,38 @@ def analyse_files(
     fs: float | None = None,
     workers: int | None = None,
     while_waiting: Callable[[], None] | None = None,
+    cache: MetricsCache | None = None,
 ) -> list[Outcome]:
     """Outcomes in the order of ``jobs``; workers = 1 runs in this process (no pool).
 
-    fs: sampling rate in Hz, None to infer it per file from t_s. while_waiting: called in this
-    process once the work is handed to the workers (before it, with workers = 1), to overlap
-    other work (figures that need no metrics) with the metrics.
+    fs: sampling rate in Hz, None to infer it per file from t_s. while_waiting: called once in
+    this process once the work is handed to the workers (before it, with workers = 1), to overlap
+    other work (figures that need no metrics) with the metrics. cache: metrics of recordings
+    analysed before are taken from it, and the new ones added (the caller saves it).
     """
+    outcomes: list[Outcome | None] = [None] * len(jobs)
+    keys: list[str | None] = [None] * len(jobs)
+    if cache is not None:
+        for i, job in enumerate(jobs):
+            keys[i] = entry_key(job.path, job.is_passive, fs)
+            hit = cache.get(keys[i])
+            if hit is not None:
+                outcomes[i] = Outcome(job.path, dict(hit), None)
+    todo = [i for i, outcome in enumerate(outcomes) if outcome is None]
+    computed = _compute([jobs[i] for i in todo], fs, workers, while_waiting)
+    for i, outcome in zip(todo, computed, strict=True):
+        outcomes[i] = outcome
+        if cache is not None and outcome.metrics is not None:
+            cache.put(keys[i], outcome.metrics)
+    return outcomes  # type: ignore[return-value]
+
+
+def _compute(
+    jobs: Sequence[Job],
+    fs: float | None,
+    workers: int | None,
+    while_waiting: Callable[[], None] | None,
+) -> list[Outcome]:
     workers = default_workers() if workers is None else max(1, int(workers))
     if workers == 1 or len(jobs) < 2:
         if while_waiting is not None:

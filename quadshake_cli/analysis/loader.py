@@ -28,6 +28,7 @@ from typing import Any
 from quadshake_cli.analysis import schema as s
 from quadshake_cli.analysis.batch import Job, analyse_files
 from quadshake_cli.analysis.handshake_metrics import METRIC_KEYS
+from quadshake_cli.analysis.metrics_cache import MetricsCache
 
 SESSION_FILE = "session.yaml"
 
@@ -157,6 +158,7 @@ def load_sessions(
     subjects: list[str] | None = None,
     workers: int | None = None,
     while_computing: Callable[[StudyData], None] | None = None,
+    cache: MetricsCache | None = None,
 ) -> StudyData:
     """Every session under sessions_dir with the metrics of every handshake it recorded.
 
@@ -164,6 +166,7 @@ def load_sessions(
     in ``left_out``. subjects: only these IDs. workers: processes for the metrics (None: one per CPU).
     while_computing: called with the StudyData whose ``beliefs``, ``left_out`` and ``warnings`` are
     filled (``handshakes`` / ``subjects`` still None) while the workers compute the metrics.
+    cache: metrics computed before are taken from it, new ones added (batch.analyse_files).
     """
     import pandas as pd
 
@@ -195,6 +198,7 @@ def load_sessions(
         [Job(Path(r["csv"]), bool(r["is_passive"])) for r in rows],
         workers=workers,
         while_waiting=None if while_computing is None else lambda: while_computing(data),
+        cache=cache,
     )
     for row, outcome in zip(rows, outcomes, strict=True):
         if outcome.metrics is None:

@@ -21,7 +21,8 @@ from quadshake_cli.analysis.table import Table
 @dataclass
 class AnalysisResult:
     """tables: in display order; files: everything written; warnings: one per malformed file;
-    left_out: subject → reason (pilot, status); n_handshakes / n_subjects analysed."""
+    left_out: subject → reason (pilot, status); n_handshakes / n_subjects analysed;
+    from_cache: handshakes whose metrics came from an earlier run's cache."""
 
     tables: list[Table]
     files: list[Path] = field(default_factory=list)
@@ -29,6 +30,7 @@ class AnalysisResult:
     left_out: dict[str, str] = field(default_factory=dict)
     n_handshakes: int = 0
     n_subjects: int = 0
+    from_cache: int = 0
 
 
 def _write_csv(frame, path: Path) -> Path:
@@ -128,6 +130,7 @@ def analyze(
     workers: int | None = None,
     figures: bool = True,
     timings: dict[str, float] | None = None,
+    cache: bool = True,
 ) -> AnalysisResult:
     """Load the sessions, compute every metric, write handshakes.csv, subjects.csv, the tables
     (tables.md, tables.tex and one file per table) and the figures into out_dir.
@@ -137,9 +140,12 @@ def analyze(
     timings: if given, filled with wall seconds per phase ("load + metrics" includes the belief
     figures drawn meanwhile, also timed alone as "belief figures"; "figures" includes "csv" and
     "tables", done meanwhile and also timed alone).
+    cache: reuse the metrics of recordings analysed before into this out_dir (metrics_cache;
+    False computes everything and leaves the cache file alone).
     """
     from quadshake_cli.analysis.batch import run_parallel
     from quadshake_cli.analysis.loader import load_sessions
+    from quadshake_cli.analysis.metrics_cache import CACHE_FILE, MetricsCache
     from quadshake_cli.analysis.report import study_tables, write_tables
 
     clock = {} if timings is None else timings
@@ -155,6 +161,7 @@ def analyze(
         import scipy.stats  # noqa: F401  the tables' statistics: ~1 s to import, done meanwhile
 
     t0 = time.perf_counter()
+    store = MetricsCache(out_dir / CACHE_FILE) if cache else None
     data = load_sessions(
         sessions_dir,
         include_pilot=include_pilot,
@@ -162,7 +169,10 @@ def analyze(
         subjects=subjects,
         workers=workers,
         while_computing=meanwhile,
+        cache=store,
     )
+    if store is not None:
+        store.save()
     t1 = time.perf_counter()
     clock["load + metrics"] = t1 - t0
     result = AnalysisResult(
@@ -171,6 +181,7 @@ def analyze(
         left_out=dict(data.left_out),
         n_handshakes=len(data.handshakes),
         n_subjects=len(data.subjects),
+        from_cache=0 if store is None else store.hits,
     )
 
     def csv_and_tables() -> None:

@@ -29,10 +29,11 @@ def analyze_folder(
     include_incomplete: bool = False,
     subjects: list[str] | None = None,
     workers: int | None = None,
+    cache: bool = True,
 ) -> None:
     """Analyse a sessions folder into out (CSVs, Markdown and LaTeX tables, figures) and print the
     tables; warnings and left-out sessions are one line each on stderr. workers: processes for
-    the metrics and figures (None: one per CPU)."""
+    the metrics and figures (None: one per CPU); cache: reuse metrics computed into out before."""
     from quadshake_cli.analysis.pipeline import analyze
     from quadshake_cli.study.errors import StudyError
 
@@ -45,6 +46,7 @@ def analyze_folder(
         include_incomplete=include_incomplete,
         subjects=subjects or None,
         workers=workers,
+        cache=cache,
     )
     for warning in result.warnings:
         if result.n_handshakes or not warning.startswith("no session to analyse"):
@@ -59,8 +61,9 @@ def analyze_folder(
         console.print(rich_table(table))
         for note in table.notes:
             console.print(f"  {note}", markup=False, highlight=False, soft_wrap=True)
+    reused = f" ({result.from_cache} from earlier runs' cache)" if result.from_cache else ""
     env.message(
-        f"analysed {result.n_subjects} subject(s), {result.n_handshakes} handshakes; "
+        f"analysed {result.n_subjects} subject(s), {result.n_handshakes} handshakes{reused}; "
         f"{len(result.files)} files (CSVs, tables.md/.tex, figures) in {out}"
     )
 
@@ -81,8 +84,18 @@ def analyze(
     workers: int = typer.Option(
         None, "--workers", min=1, help="Processes for metrics and figures (default: one per CPU)."
     ),
+    no_cache: bool = typer.Option(
+        False, "--no-cache", help="Recompute every metric (default: reuse those of earlier runs)."
+    ),
 ) -> None:
     """Compute the study's metrics, tables and figures from the records."""
     analyze_folder(
-        env_of(ctx), sessions_dir, out, include_pilot, include_interrupted, subject, workers
+        env_of(ctx),
+        sessions_dir,
+        out,
+        include_pilot,
+        include_interrupted,
+        subject,
+        workers,
+        cache=not no_cache,
     )

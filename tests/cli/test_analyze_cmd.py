@@ -56,3 +56,17 @@ def test_analyze_workers_option(cli, tmp_path: Path):
     assert "analysed 1 subject(s), 7 handshakes" in r.err
     r = cli("analyze", "--sessions-dir", str(sessions), "--workers", "0")
     assert r.code == 2 and "--workers" in r.err and "Traceback" not in r.err
+
+
+def test_analyze_again_says_what_came_from_the_cache(cli, tmp_path: Path):
+    sessions = tmp_path / "sessions"
+    write_synthetic_study(
+        sessions, 1, np.random.default_rng(3), training_pairs=2, validation_pairs=1
+    )
+    args = ("analyze", "--sessions-dir", str(sessions), "--out", str(tmp_path / "o"),
+            "--include-pilot", "--workers", "1")  # fmt: skip
+    assert "cache" not in cli(*args).err
+    r = cli(*args)
+    assert r.code == 0 and "7 handshakes (7 from earlier runs' cache)" in r.err
+    r = cli(*args, "--no-cache")
+    assert r.code == 0 and "7 handshakes;" in r.err
