@@ -57,13 +57,15 @@ def analyse_files(
     workers: int | None = None,
     while_waiting: Callable[[], None] | None = None,
     cache: MetricsCache | None = None,
+    announce: Callable[[int, int], None] | None = None,
 ) -> list[Outcome]:
     """Outcomes in the order of ``jobs``; workers = 1 runs in this process (no pool).
 
     fs: sampling rate in Hz, None to infer it per file from t_s. while_waiting: called once in
     this process once the work is handed to the workers (before it, with workers = 1), to overlap
     other work (figures that need no metrics) with the metrics. cache: metrics of recordings
-    analysed before are taken from it, and the new ones added (the caller saves it).
+    analysed before are taken from it, and the new ones added (the caller saves it). announce:
+    called with (recordings to compute, recordings found in the cache) before computing.
     """
     outcomes: list[Outcome | None] = [None] * len(jobs)
     keys: list[str | None] = [None] * len(jobs)
@@ -74,6 +76,8 @@ def analyse_files(
             if hit is not None:
                 outcomes[i] = Outcome(job.path, dict(hit), None)
     todo = [i for i, outcome in enumerate(outcomes) if outcome is None]
+    if announce is not None:
+        announce(len(todo), len(jobs) - len(todo))
     computed = _compute([jobs[i] for i in todo], fs, workers, while_waiting)
     for i, outcome in zip(todo, computed, strict=True):
         outcomes[i] = outcome

@@ -159,6 +159,7 @@ def load_sessions(
     workers: int | None = None,
     while_computing: Callable[[StudyData], None] | None = None,
     cache: MetricsCache | None = None,
+    announce: Callable[[int, int], None] | None = None,
 ) -> StudyData:
     """Every session under sessions_dir with the metrics of every handshake it recorded.
 
@@ -166,7 +167,8 @@ def load_sessions(
     in ``left_out``. subjects: only these IDs. workers: processes for the metrics (None: one per CPU).
     while_computing: called with the StudyData whose ``beliefs``, ``left_out`` and ``warnings`` are
     filled (``handshakes`` / ``subjects`` still None) while the workers compute the metrics.
-    cache: metrics computed before are taken from it, new ones added (batch.analyse_files).
+    cache: metrics computed before are taken from it, new ones added; announce: told how many
+    recordings will be computed and how many came from the cache (both: batch.analyse_files).
     """
     import pandas as pd
 
@@ -199,6 +201,7 @@ def load_sessions(
         workers=workers,
         while_waiting=None if while_computing is None else lambda: while_computing(data),
         cache=cache,
+        announce=announce,
     )
     for row, outcome in zip(rows, outcomes, strict=True):
         if outcome.metrics is None:

@@ -131,6 +131,7 @@ def analyze(
     figures: bool = True,
     timings: dict[str, float] | None = None,
     cache: bool = True,
+    announce: Callable[[int, int], None] | None = None,
 ) -> AnalysisResult:
     """Load the sessions, compute every metric, write handshakes.csv, subjects.csv, the tables
     (tables.md, tables.tex and one file per table) and the figures into out_dir.
@@ -141,7 +142,8 @@ def analyze(
     figures drawn meanwhile, also timed alone as "belief figures"; "figures" includes "csv" and
     "tables", done meanwhile and also timed alone).
     cache: reuse the metrics of recordings analysed before into this out_dir (metrics_cache;
-    False computes everything and leaves the cache file alone).
+    False computes everything and leaves the cache file alone). announce: called with (handshakes
+    to compute, handshakes from the cache) once the sessions are read, before the long part.
     """
     from quadshake_cli.analysis.batch import run_parallel
     from quadshake_cli.analysis.loader import load_sessions
@@ -170,6 +172,7 @@ def analyze(
         workers=workers,
         while_computing=meanwhile,
         cache=store,
+        announce=announce,
     )
     if store is not None:
         store.save()

@@ -21,6 +21,13 @@ def rich_table(table):
     return rich
 
 
+def _announce(env: Environment, new: int, cached: int) -> None:
+    """One line before the long part (nothing when there is nothing to compute)."""
+    if new:
+        reused = f" ({cached} more from earlier runs' cache)" if cached else ""
+        env.message(f"computing the metrics of {new} handshake(s){reused} …")
+
+
 def analyze_folder(
     env: Environment,
     sessions_dir: Path,
@@ -47,6 +54,7 @@ def analyze_folder(
         subjects=subjects or None,
         workers=workers,
         cache=cache,
+        announce=lambda new, cached: _announce(env, new, cached),
     )
     for warning in result.warnings:
         if result.n_handshakes or not warning.startswith("no session to analyse"):

@@ -65,7 +65,8 @@ def test_analyze_again_says_what_came_from_the_cache(cli, tmp_path: Path):
     )
     args = ("analyze", "--sessions-dir", str(sessions), "--out", str(tmp_path / "o"),
             "--include-pilot", "--workers", "1")  # fmt: skip
-    assert "cache" not in cli(*args).err
+    r = cli(*args)
+    assert "computing the metrics of 7 handshake(s) …" in r.err and "cache" not in r.err
     r = cli(*args)
     assert r.code == 0 and "7 handshakes (7 from earlier runs' cache)" in r.err
     r = cli(*args, "--no-cache")
