@@ -1,7 +1,8 @@
 """Does a simulated study go the paper's way? Runs (or reads) `quadshake simulate` and sets its
 figures beside the paper's (Chappuis et al., Tables II–III and §V).
 
-Usage: python bench/realism.py --out DIR [--subjects 10] [--protocol chappuis2024] [--reuse]
+Usage: python bench/realism.py --out DIR [--subjects 10] [--protocol chappuis2024]
+       [--cohort default] [--reuse]
 Writes DIR/realism.md and prints it.
 """
 
@@ -25,7 +26,7 @@ PAPER_TABLE3 = {
 CATEGORIES = ("learning", "testing", "optimized")
 
 
-def simulate(out: Path, subjects: int, protocol: str, seed: int) -> None:
+def simulate(out: Path, subjects: int, protocol: str, seed: int, cohort: str = "default") -> None:
     cmd = [
         sys.executable,
         "-m",
@@ -39,6 +40,8 @@ def simulate(out: Path, subjects: int, protocol: str, seed: int) -> None:
         str(out),
         "--seed",
         str(seed),
+        "--cohort",
+        cohort,
     ]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
 
@@ -107,10 +110,11 @@ def main() -> None:
     parser.add_argument("--subjects", type=int, default=10)
     parser.add_argument("--protocol", default="chappuis2024")
     parser.add_argument("--seed", type=int, default=2024)
+    parser.add_argument("--cohort", default="default", help="cohort name (cohorts/) or YAML")
     parser.add_argument("--reuse", action="store_true", help="read an existing DIR")
     args = parser.parse_args()
     if not args.reuse:
-        simulate(args.out, args.subjects, args.protocol, args.seed)
+        simulate(args.out, args.subjects, args.protocol, args.seed, args.cohort)
     text = report(args.out)
     (args.out / "realism.md").write_text(text)
     print(text)

@@ -14,6 +14,7 @@ preference:
   weight_concentration: 1.0  # 1, Dirichlet α of the importance weights (1 = uniform on the simplex)
   beta: {dist: uniform, low: 5.0, high: 20.0}            # 1, softmax rationality of the answers
   lapse_rate: {dist: uniform, low: 0.0, high: 0.1}       # 1, share of answers given at random
+  lead_share: 0.0            # 1, people who lead: a passive robot feels like their own shake
 hand:
   passive_share: 0.1                                      # 1, people who hold still (no own motion)
   mass_kg: {dist: uniform, low: 1.0, high: 2.0}           # kg, hand + forearm

@@ -5,6 +5,11 @@ Utility is an ideal-point function of the handshake's normalized parameters,
 U(x) = −Σ_k w_k (Φ_k(x) − Φ_k(x*))², so a linear reward is a misspecified model of this person, as it
 probably is of real people; the ideal-point belief is the well-specified one. Choices follow the
 softmax model with rationality β, except that with probability lapse_rate the person answers at random.
+
+A person who *leads* (``leads=True``) shakes the robot's paw at their own rhythm when the robot is
+passive: a passive handshake (amplitude = frequency = 0) then feels like their ideal amplitude and
+frequency, and only its stiffness counts, U = −w_k (Φ_k(x) − Φ_k(x*))². The paper's reading of its
+58 % passive choices ("subjects lead the handshake with the robot", §V) is this person.
 """
 
 from __future__ import annotations
@@ -26,7 +31,8 @@ Params = Handshake | Sequence[float] | np.ndarray
 class SimulatedUser:
     """ideal_point: (amplitude_cm, frequency_hz, stiffness) in cm, Hz, N/m; weights: (3,) ≥ 0,
     dimensionless (per normalized feature); beta: softmax rationality; lapse_rate: probability of a
-    random answer; equal_threshold: |ΔU| below which answer() says "about equal" (0 = never)."""
+    random answer; equal_threshold: |ΔU| below which answer() says "about equal" (0 = never);
+    leads: a passive handshake feels like the person's own shake (see the module docstring)."""
 
     ideal_point: np.ndarray
     weights: np.ndarray
@@ -34,6 +40,7 @@ class SimulatedUser:
     lapse_rate: float = 0.05
     ranges: ParameterRanges = ParameterRanges()
     equal_threshold: float = 0.0
+    leads: bool = False
 
     def __post_init__(self) -> None:
         ideal = np.asarray(self.ideal_point, dtype=float).reshape(3)
@@ -83,8 +90,13 @@ class SimulatedUser:
 
     def utility(self, params: Params | Sequence[Handshake]) -> np.ndarray | float:
         """U of one handshake (→ float) or of an (n, 3) parameter array / Handshake list (→ (n,))."""
-        phi = features(as_parameters(params), self.ranges)
-        u = -((phi - self.ideal_features) ** 2) @ self.weights
+        x = as_parameters(params)
+        phi = features(x, self.ranges)
+        gap = (phi - self.ideal_features) ** 2
+        if self.leads:  # a passive robot follows the person: only its stiffness is felt
+            passive = np.all(np.asarray(x, dtype=float)[..., :2] == 0.0, axis=-1)
+            gap = np.where(passive[..., None], gap * np.array([0.0, 0.0, 1.0]), gap)
+        u = -gap @ self.weights
         return float(u) if np.ndim(u) == 0 else u
 
     def probability_a(self, params_a: Params, params_b: Params) -> float:
@@ -112,6 +124,11 @@ class SimulatedUser:
         best = parameters(phi, self.ranges)
         if np.all(phi[:2] == 0.0):
             best[:2] = 0.0
+        if self.leads:  # the passive handshake at the ideal stiffness (ties stay active)
+            k = self.ranges.stiffness
+            passive = np.array([0.0, 0.0, float(np.clip(self.ideal_point[2], k.low, k.high))])
+            if float(self.utility(passive)) > float(self.utility(best)):
+                best = passive
         return best
 
     def regret(self, params: Params) -> float:

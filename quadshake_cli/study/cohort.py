@@ -89,6 +89,7 @@ class Cohort:
     passive_share: float
     source: str = "<memory>"
     mapping: dict | None = None
+    lead_share: float = 0.0
 
     def draw(self, rng: np.random.Generator, ranges: ParameterRanges) -> dict[str, Any]:
         """One virtual subject's description (plain values, recorded in the session metadata)."""
@@ -112,7 +113,7 @@ class Cohort:
             "amplitude_cm": 0.0 if passive else float(max(ideal[0], 0.5)),
             "preferred_frequency_hz": float(max(ideal[1], 1.0)),
         }
-        return {
+        subject = {
             "group": group,
             "ideal_point": ideal,
             "weights": [float(w) for w in weights],
@@ -120,17 +121,20 @@ class Cohort:
             "lapse_rate": self.preference["lapse_rate"].draw(rng),
             "hand": hand,
         }
+        # drawn last and only when some people lead: cohorts without leaders draw as before
+        subject["leads"] = self.lead_share > 0 and bool(rng.random() < self.lead_share)
+        return subject
 
 
 def _distributions(
-    data: dict, name: str, keys: tuple[str, ...], also: str, source: str
+    data: dict, name: str, keys: tuple[str, ...], also: tuple[str, ...], source: str
 ) -> tuple[dict, dict[str, Distribution]]:
     """The section `name`: a mapping of exactly `keys` (plus the optional `also`), each a
     Distribution. Returns the raw section and the distributions."""
     section = data.get(name)
     if not isinstance(section, dict):
         raise CohortError(source, name, repr(section), "a mapping")
-    extra = set(section) - set(keys) - {also}
+    extra = set(section) - set(keys) - set(also)
     if extra:
         raise CohortError(source, f"{name}.{sorted(extra)[0]}", "an unknown key", ", ".join(keys))
     return section, {k: _distribution(section.get(k), source, f"{name}.{k}") for k in keys}
@@ -174,13 +178,18 @@ def load_cohort(name_or_path: str | Path) -> Cohort:
             source, "groups", f"shares summing to {sum(groups.values()):g}", "a sum of 1"
         )
     needed = ("amplitude_cm", "frequency_hz", "stiffness", "beta", "lapse_rate")
-    pref, preference = _distributions(data, "preference", needed, "weight_concentration", source)
+    optional = ("weight_concentration", "lead_share")
+    pref, preference = _distributions(data, "preference", needed, optional, source)
     concentration = _share_or_number(
         pref.get("weight_concentration", 1.0), source, "preference.weight_concentration",
         "a number > 0", lambda v: v > 0,
     )  # fmt: skip
+    lead_share = _share_or_number(
+        pref.get("lead_share", 0.0), source, "preference.lead_share", "a share in [0, 1]",
+        lambda v: 0 <= v <= 1,
+    )  # fmt: skip
     hand_keys = ("mass_kg", "stiffness_npm", "damping_s", "delay_s", "entrainment")
-    hand_spec, hand = _distributions(data, "hand", hand_keys, "passive_share", source)
+    hand_spec, hand = _distributions(data, "hand", hand_keys, ("passive_share",), source)
     passive_share = _share_or_number(
         hand_spec.get("passive_share", 0.0), source, "hand.passive_share", "a share in [0, 1]",
         lambda v: 0 <= v <= 1,
@@ -194,4 +203,5 @@ def load_cohort(name_or_path: str | Path) -> Cohort:
         float(passive_share),
         source,
         data,
+        float(lead_share),
     )

@@ -145,6 +145,7 @@ class VirtualSubject:
             beta=float(description["beta"]),
             lapse_rate=float(description["lapse_rate"]),
             ranges=ranges,
+            leads=bool(description.get("leads", False)),
         )
         base = HandParams.sample(np.random.default_rng([seed, 0x4A1D]))
         hand = replace(base, **description["hand"])
@@ -158,6 +159,7 @@ class VirtualSubject:
             "weights": [float(x) for x in self.user.weights],
             "beta": float(self.user.beta),
             "lapse_rate": float(self.user.lapse_rate),
+            "leads": bool(self.user.leads),
             "hand": self.hand.as_dict(),
         }
 

@@ -78,3 +78,29 @@ def test_sampled_users_and_equal_answers(ranges):
     assert user.answer([5.0, 2.0, 100.0], [10.0, 3.5, 200.0], rng) in (0, 1)
     with pytest.raises(ValueError, match="weights"):
         SimulatedUser(np.zeros(3), np.array([-1.0, 0, 0]))
+
+
+def test_a_person_who_leads_feels_only_the_stiffness_of_a_passive_handshake(ranges):
+    follower = _user(ranges)
+    leader = SimulatedUser(
+        np.array([5.0, 2.0, 100.0]), np.array([0.5, 0.7, 0.5]), 10.0, 0.0, ranges, leads=True
+    )
+    k_gap = ((115.0 - 100.0) / (ranges.stiffness.high - ranges.stiffness.low)) ** 2
+    assert leader.utility([0.0, 0.0, 115.0]) == pytest.approx(-0.5 * k_gap)
+    assert follower.utility([0.0, 0.0, 115.0]) < leader.utility([0.0, 0.0, 115.0]) - 0.1
+    active = [8.0, 3.0, 100.0]  # active handshakes feel the same to both
+    assert leader.utility(active) == follower.utility(active)
+    batch = leader.utility(np.array([[0.0, 0.0, 30.0], [0.0, 0.0, 200.0], active]))
+    assert batch[0] > batch[1] and batch[2] == leader.utility(active)  # soft beats stiff
+    assert (
+        leader.probability_a([0.0, 0.0, 115.0], active)
+        > 0.5
+        > follower.probability_a([0.0, 0.0, 115.0], active)
+    )
+    # the ideal active handshake and the passive one at the ideal k tie: ties stay active
+    assert leader.best_parameters() == pytest.approx([5.0, 2.0, 100.0])
+    out_of_reach = SimulatedUser(
+        np.array([12.0, 0.5, 100.0]), np.array([0.5, 0.7, 0.5]), ranges=ranges, leads=True
+    )
+    assert out_of_reach.best_parameters() == pytest.approx([0.0, 0.0, 100.0])
+    assert out_of_reach.regret([0.0, 0.0, 100.0]) == pytest.approx(0.0)

@@ -3,6 +3,7 @@
 import dataclasses
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -123,4 +124,28 @@ def test_cohort_errors_name_the_key(tmp_path):
     data["hand"]["mass_kg"] = {"dist": "uniform", "low": 2.0, "high": 1.0}
     bad.write_text(yaml.safe_dump(data))
     with pytest.raises(CohortError, match="hand.mass_kg.low"):
+        load_cohort(bad)
+
+
+def test_leaders_cohort_draws_people_who_lead_and_the_default_draws_as_before(tmp_path):
+    from quadshake_cli.study.cohort import CohortError
+    from quadshake_cli.study.responders import VirtualSubject
+
+    ranges = load_protocol("chappuis2024").ranges
+    default, leaders = load_cohort("default"), load_cohort("leaders")
+    assert default.lead_share == 0.0 and leaders.lead_share == 1.0
+    drawn = [default.draw(np.random.default_rng(7), ranges) for _ in range(2)]
+    led = leaders.draw(np.random.default_rng(7), ranges)
+    assert drawn[0] == drawn[1] and drawn[0]["leads"] is False and led["leads"] is True
+    # the leaders are the default's people, drawn from the same numbers, who lead
+    assert {k: v for k, v in led.items() if k != "leads"} == {
+        k: v for k, v in drawn[0].items() if k != "leads"
+    }
+    subject = VirtualSubject.from_description(1, led, ranges)
+    assert subject.user.leads and subject.describe()["leads"] is True
+    data = yaml.safe_load((Path(default.source)).read_text())
+    data["preference"]["lead_share"] = 1.5
+    bad = tmp_path / "c.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    with pytest.raises(CohortError, match="preference.lead_share: found 1.5"):
         load_cohort(bad)
