@@ -199,6 +199,7 @@ def study_figures(outcomes: list[SubjectOutcome]) -> dict[str, Any]:
             beta=truth["beta"],
             lapse_rate=truth["lapse_rate"],
             ranges=ranges,
+            leads=bool(truth.get("leads", False)),
         )
         h = s["optimum"]["handshake"]
         chosen = np.array([h["amplitude_cm"], h["frequency_hz"], h["stiffness"]])
