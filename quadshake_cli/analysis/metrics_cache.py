@@ -16,6 +16,8 @@ import json
 import os
 from pathlib import Path
 
+from quadshake_cli.analysis.handshake_metrics import METRIC_KEYS
+
 CACHE_FILE = ".metrics-cache.json"
 _SOURCES = ("metrics.py", "handshake_metrics.py", "dtw.py", "dtw_kernel.c")
 
@@ -62,9 +64,12 @@ class MetricsCache:
         self._dirty = False
 
     def get(self, key: str | None) -> dict | None:
+        """The metrics stored for key, or None (also for an entry that is not a whole metrics
+        dict: a hand-edited or truncated cache is recomputed, never trusted)."""
         found = None if key is None else self.entries.get(key)
-        if found is not None:
-            self.hits += 1
+        if not isinstance(found, dict) or set(found) != set(METRIC_KEYS):
+            return None
+        self.hits += 1
         return found
 
     def put(self, key: str | None, metrics: dict) -> None:

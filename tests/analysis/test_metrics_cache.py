@@ -68,3 +68,9 @@ def test_a_broken_or_foreign_cache_is_ignored(study, tmp_path):
     (out / CACHE_FILE).write_text(json.dumps(cache))
     assert run(study, out).from_cache == 0
     assert MetricsCache(out / CACHE_FILE).entries  # rebuilt for the code of now
+    cache = json.loads((out / CACHE_FILE).read_text())
+    first = next(iter(cache["entries"]))
+    cache["entries"][first] = {"dtw_m": 0.0}  # an entry that is not a whole metrics dict
+    (out / CACHE_FILE).write_text(json.dumps(cache))
+    result = run(study, out)
+    assert result.from_cache == result.n_handshakes - 1 and not result.warnings
