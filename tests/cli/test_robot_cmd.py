@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import signal
 import socket
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+from emulator_process import start_emulator, stop_emulator
 
 from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator, PyBulletPlant, RecordingPlant
 from quadshake_cli.hal.go1.link import RobotAddress, UdpLink
@@ -36,12 +33,6 @@ class FixedPlant:
 
     def close(self) -> None:
         pass
-
-
-def free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def test_check_needs_an_address(cli) -> None:
@@ -105,27 +96,6 @@ def test_emulate_refuses_bad_options(cli) -> None:
     assert cli("robot", "emulate", "--silence-after", "-1").code == 2
     r = cli("robot", "emulate", "--protocol", "no-such-protocol")
     assert r.code == 3
-
-
-def start_emulator(*args: str) -> tuple[subprocess.Popen, int, str]:
-    """`quadshake robot emulate` in its own process on a free port; (process, port, status)."""
-    port = free_port()
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "quadshake_cli", "robot", "emulate", "--port", str(port), *args],
-        cwd=ROOT,
-        stderr=subprocess.PIPE,
-        stdout=subprocess.DEVNULL,
-        text=True,
-        env={**os.environ, "PYTHONPATH": str(ROOT)},
-    )
-    status = proc.stderr.readline()  # printed once it listens
-    return proc, port, status
-
-
-def stop_emulator(proc: subprocess.Popen) -> tuple[int, str]:
-    proc.send_signal(signal.SIGINT)
-    _, rest = proc.communicate(timeout=20)
-    return proc.returncode, rest
 
 
 def test_emulate_answers_and_ctrl_c_exits_130() -> None:

@@ -11,16 +11,12 @@ of 20–250 ms happen, so the whole-session tests give Go1Robot a bench config w
 from __future__ import annotations
 
 import json
-import os
-import signal
-import socket
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from emulator_process import start_emulator, stop_emulator
 
 from quadshake_cli.hal.go1.emulator import (
     Faults,
@@ -38,29 +34,6 @@ from quadshake_cli.study.responders import VirtualSubject
 ROOT = Path(__file__).resolve().parents[2]
 SHORT = ROOT / "tests" / "data" / "short.yaml"
 TINY = ROOT / "tests" / "data" / "tiny.yaml"  # 2 training pairs, OPT, 1 validation pair, 0.6 s
-
-
-def start_emulator(*args: str) -> tuple[subprocess.Popen, int, str]:
-    """`quadshake robot emulate` in its own process on a free port; (process, port, status)."""
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
-        probe.bind(("127.0.0.1", 0))
-        port = probe.getsockname()[1]
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "quadshake_cli", "robot", "emulate", "--port", str(port), *args],
-        cwd=ROOT,
-        stderr=subprocess.PIPE,
-        stdout=subprocess.DEVNULL,
-        text=True,
-        env={**os.environ, "PYTHONPATH": str(ROOT)},
-    )
-    return proc, port, proc.stderr.readline()  # the status line: it listens
-
-
-def stop_emulator(proc: subprocess.Popen) -> tuple[int, str]:
-    """Ctrl-C; (exit status, the rest of its stderr: the final counters)."""
-    proc.send_signal(signal.SIGINT)
-    _, rest = proc.communicate(timeout=20)
-    return proc.returncode, rest
 
 
 @pytest.fixture
