@@ -6,6 +6,6 @@ description: ideal-point model, continuous optimum with 90 % credible intervals,
 training:
   query: information_gain    # random | information_gain
 learner:
-  model: ideal_point         # linear | ideal_point
+  model: ideal_point         # linear | ideal_point | ideal_point_lead
   optimum: continuous        # candidates | continuous
   beta: 10.0                 # 1, softmax rationality

@@ -283,7 +283,9 @@ def show(
 def refit(
     ctx: typer.Context,
     subject: str = typer.Argument(..., help="Subject ID."),
-    model: str = typer.Option("ideal-point", "--model", help="linear or ideal-point."),
+    model: str = typer.Option(
+        "ideal-point", "--model", help="linear, ideal-point or ideal-point-lead."
+    ),
     sessions_dir: Path = SESSIONS_DIR,
 ) -> None:
     """Refit a session's training answers under another model and print that model's optimum."""

@@ -19,7 +19,7 @@ from quadshake_cli.learning.features import (
     handshake_from_features,
     parameters,
 )
-from quadshake_cli.learning.ideal_point import IdealPointBelief
+from quadshake_cli.learning.ideal_point import IdealPointBelief, LeadingIdealPointBelief
 from quadshake_cli.learning.linear import LinearBelief
 from quadshake_cli.learning.model import fit_belief, make_belief
 from quadshake_cli.learning.optimum import OptimumResult, optimum
@@ -33,6 +33,7 @@ __all__ = [
     "PARAMETER_NAMES",
     "Answer",
     "IdealPointBelief",
+    "LeadingIdealPointBelief",
     "LearnerSettings",
     "LinearBelief",
     "OptimumResult",

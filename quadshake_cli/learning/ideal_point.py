@@ -18,6 +18,7 @@ from quadshake_cli.learning.user_model import (
     AnswerArrays,
     ideal_point_reward,
     ideal_point_reward_difference,
+    passive_mask,
 )
 
 
@@ -85,6 +86,11 @@ class IdealPointBelief(SampleBelief):
         """Reward of each candidate under each sample: phi (k, dim) → (n_samples, k)."""
         return ideal_point_reward(np.atleast_2d(phi), self.ideal_points, self.weights)
 
+    def passive_bonus(self) -> float:
+        """How much more a passive handshake is worth than the ideal-point formula says, in
+        posterior mean (0 for this model; see LeadingIdealPointBelief)."""
+        return 0.0
+
     def reward(self, phi: np.ndarray) -> np.ndarray | float:
         """Posterior-mean reward: phi (dim,) → float, (k, dim) → (k,)."""
         r = self.expected_reward(phi)
@@ -106,3 +112,68 @@ class IdealPointBelief(SampleBelief):
         return {
             n: (float(lo), float(hi)) for n, lo, hi in zip(PARAMETER_NAMES, low, high, strict=True)
         }
+
+
+class LeadingIdealPointBelief(IdealPointBelief):
+    """The ideal-point belief for people who may lead a passive robot (model "ideal_point_lead").
+
+    A passive handshake lets the person shake at their own rhythm; λ ∈ [0, 1] is how much it feels
+    like their own ideal amplitude and frequency: R(passive) = R_ideal(passive) + λ·S with
+    S = w_a x*_a² + w_f x*_f² (the two terms a passive handshake otherwise costs), R(active) =
+    R_ideal(active). λ = 0 is the plain ideal-point model, λ = 1 a person who leads
+    (SimulatedUser(leads=True)). Prior λ uniform on [0, 1], moved by a reflected Gaussian step.
+    `.samples` is (n × 2·dim + 1): x*, w, then λ.
+    """
+
+    def _prior_draw(self, n: int) -> np.ndarray:
+        return np.hstack([super()._prior_draw(n), self.rng.random((n, 1))])
+
+    def _propose(self, theta: np.ndarray, step: np.ndarray) -> np.ndarray:
+        d = 2 * self.dim
+        out = np.empty_like(theta)
+        out[:, :d] = super()._propose(theta[:, :d], step[:, :d])
+        out[:, d:] = reflect_unit_interval(theta[:, d:] + step[:, d:])
+        return out
+
+    def _cost_of_passive(self, theta: np.ndarray) -> np.ndarray:
+        """S per sample (n,): what the passive handshake's amplitude and frequency cost."""
+        d = self.dim
+        return (np.abs(theta[:, d : d + 2]) * theta[:, :2] ** 2).sum(axis=1)
+
+    def _reward_difference(self, theta: np.ndarray, arrays: AnswerArrays) -> np.ndarray:
+        delta = super()._reward_difference(theta[:, : 2 * self.dim], arrays)
+        lead = theta[:, 2 * self.dim] * self._cost_of_passive(theta)
+        return delta + lead[:, None] * arrays.passive_difference[None, :]
+
+    @property
+    def parameter_dim(self) -> int:  # type: ignore[override]
+        return 2 * self.dim + 1
+
+    @property
+    def weights(self) -> np.ndarray:
+        """Samples of w, non-negative, unit norm, (n_samples × dim)."""
+        return np.abs(self._theta[:, self.dim : 2 * self.dim])
+
+    @property
+    def leads(self) -> np.ndarray:
+        """Samples of λ (n_samples,)."""
+        return self._theta[:, 2 * self.dim].copy()
+
+    @property
+    def samples(self) -> np.ndarray:
+        """Samples (n_samples × 2·dim + 1): x*, w, λ."""
+        return np.hstack([self.ideal_points, self.weights, self.leads[:, None]])
+
+    @property
+    def mean(self) -> np.ndarray:
+        """(2·dim + 1,): the mean ideal point, the unit-norm mean weights, the mean λ."""
+        return np.concatenate([super().mean, [float(self.leads.mean())]])
+
+    def rewards(self, phi: np.ndarray) -> np.ndarray:
+        phi = np.atleast_2d(phi)
+        base = super().rewards(phi)
+        lead = self.leads * self._cost_of_passive(self._theta)
+        return base + lead[:, None] * passive_mask(phi)[None, :]
+
+    def passive_bonus(self) -> float:
+        return float(np.mean(self.leads * self._cost_of_passive(self._theta)))

@@ -8,19 +8,22 @@ from typing import Any
 import numpy as np
 
 from quadshake_cli.learning.belief import SampleBelief
-from quadshake_cli.learning.ideal_point import IdealPointBelief
+from quadshake_cli.learning.ideal_point import IdealPointBelief, LeadingIdealPointBelief
 from quadshake_cli.learning.linear import LinearBelief
 from quadshake_cli.learning.settings import LearnerSettings
 from quadshake_cli.learning.user_model import Answer
 
 
 def belief_class(model: str) -> type[SampleBelief]:
-    """The belief class of a learner.model value ('linear' or 'ideal_point')."""
-    if model == "linear":
-        return LinearBelief
-    if model == "ideal_point":
-        return IdealPointBelief
-    raise ValueError(f"learner.model = {model!r}, expected 'linear' or 'ideal_point'")
+    """The belief class of a learner.model value ('linear', 'ideal_point', 'ideal_point_lead')."""
+    classes = {
+        "linear": LinearBelief,
+        "ideal_point": IdealPointBelief,
+        "ideal_point_lead": LeadingIdealPointBelief,
+    }
+    if model not in classes:
+        raise ValueError(f"learner.model = {model!r}, expected one of {', '.join(classes)}")
+    return classes[model]
 
 
 def make_belief(

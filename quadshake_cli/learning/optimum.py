@@ -52,11 +52,11 @@ def active_box(ranges: ParameterRanges) -> tuple[np.ndarray, np.ndarray]:
 
 
 def maximize_separable_quadratic(
-    curvature: np.ndarray, linear: np.ndarray, ranges: ParameterRanges
+    curvature: np.ndarray, linear: np.ndarray, ranges: ParameterRanges, passive_bonus: float = 0.0
 ) -> tuple[np.ndarray, float]:
     """Maximize Σ_k (2·linear_k·x_k − curvature_k·x_k²), curvature ≥ 0, over the valid handshakes:
-    the active box, or the passive line (amplitude = frequency = 0, any stiffness).
-    Returns (features x (3,), value). Ties go to the active handshake."""
+    the active box, or the passive line (amplitude = frequency = 0, any stiffness), which gets
+    passive_bonus added. Returns (features x (3,), value). Ties go to the active handshake."""
     low, high = active_box(ranges)
     safe = np.where(curvature > 1e-12, curvature, 1.0)
     vertex = np.where(curvature > 1e-12, linear / safe, np.where(linear > 0, np.inf, -np.inf))
@@ -66,7 +66,8 @@ def maximize_separable_quadratic(
 
     active = np.clip(vertex, low, high)
     passive = np.array([0.0, 0.0, active[2]])
-    return (active, value(active)) if value(active) >= value(passive) else (passive, value(passive))
+    on_passive = value(passive) + passive_bonus
+    return (active, value(active)) if value(active) >= on_passive else (passive, on_passive)
 
 
 def optimum(
@@ -108,7 +109,10 @@ def optimum(
             )
         w = belief.weights
         phi, _ = maximize_separable_quadratic(
-            w.mean(axis=0), (w * belief.ideal_points).mean(axis=0), ranges
+            w.mean(axis=0),
+            (w * belief.ideal_points).mean(axis=0),
+            ranges,
+            belief.passive_bonus(),
         )
         index = None
         reward = float(belief.expected_reward(phi)[0])

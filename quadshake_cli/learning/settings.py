@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-MODELS = ("linear", "ideal_point")
+MODELS = ("linear", "ideal_point", "ideal_point_lead")
+#: the models whose optimum can lie inside the ranges (learner.optimum = "continuous")
+IDEAL_POINT_MODELS = ("ideal_point", "ideal_point_lead")
 EQUAL_ANSWERS = ("ignore", "weak")
 OPTIMA = ("candidates", "continuous")
 QUERIES = ("random", "information_gain")
@@ -20,7 +22,9 @@ def _canonical(value: object) -> object:
 class LearnerSettings:
     """How the belief is modelled, sampled and used; defaults are the paper's (APReL's) values.
 
-    model: "linear" (R = wᵀΦ, the paper) or "ideal_point" (R = −Σ w_k (x_k − x*_k)²).
+    model: "linear" (R = wᵀΦ, the paper), "ideal_point" (R = −Σ w_k (x_k − x*_k)²) or
+    "ideal_point_lead" (the same, plus how much a passive robot feels like the person's own shake;
+    see ideal_point.LeadingIdealPointBelief).
     beta: softmax rationality, dimensionless (APReL's default 1.0).
     samples: Metropolis–Hastings samples kept, count.
     burnin: chain steps discarded before keeping samples, count (single-chain sampler).
@@ -68,7 +72,7 @@ class LearnerSettings:
         if not (isinstance(self.proposal_std, int | float) and self.proposal_std > 0):
             raise ValueError(f"learner.proposal_std = {self.proposal_std!r}, expected a number > 0")
         object.__setattr__(self, "proposal_std", float(self.proposal_std))
-        if self.optimum == "continuous" and self.model != "ideal_point":
+        if self.optimum == "continuous" and self.model not in IDEAL_POINT_MODELS:
             raise ValueError(
                 "learner.optimum = 'continuous' needs learner.model = 'ideal_point' "
                 "(a linear reward has its maximum on a corner of the ranges)"

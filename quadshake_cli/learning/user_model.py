@@ -66,7 +66,9 @@ class AnswerArrays:
     first, second: (m, dim) features — the preferred option first (A first for equal answers);
     strict: (m,) weight of log σ(βΔ) with Δ = R(first) − R(second); tie: (m,) weight of the
     symmetric term ½·[log σ(βΔ) + log σ(−βΔ)]. difference = (first − second)ᵀ and
-    square_difference = (second² − first²)ᵀ, (dim, m), are cached for the reward differences.
+    square_difference = (second² − first²)ᵀ, (dim, m), are cached for the reward differences;
+    passive_difference (m,): 1 if only the first option is passive (amplitude and frequency
+    features 0), −1 if only the second is, else 0.
     """
 
     first: np.ndarray
@@ -76,6 +78,7 @@ class AnswerArrays:
     difference: np.ndarray
     square_difference: np.ndarray
     all_strict: bool = True
+    passive_difference: np.ndarray | None = None
 
     @property
     def count(self) -> int:
@@ -100,7 +103,12 @@ class AnswerArrays:
                 strict[i] = 1.0
         difference = np.ascontiguousarray((first - second).T)
         square_difference = np.ascontiguousarray((second**2 - first**2).T)
-        return cls(first, second, strict, tie, difference, square_difference, bool(not tie.any()))
+        passive = np.all(first[:, :2] == 0.0, axis=1).astype(float) - np.all(
+            second[:, :2] == 0.0, axis=1
+        ).astype(float)
+        return cls(
+            first, second, strict, tie, difference, square_difference, bool(not tie.any()), passive
+        )
 
 
 def answers_log_likelihood(delta: np.ndarray, arrays: AnswerArrays, beta: float) -> np.ndarray:
@@ -126,6 +134,11 @@ def ideal_point_reward(phi: np.ndarray, ideal: np.ndarray, weights: np.ndarray) 
         - 2.0 * (weights * ideal) @ phi.T
         + (weights * ideal**2).sum(axis=1)[:, None]
     )
+
+
+def passive_mask(phi: np.ndarray) -> np.ndarray:
+    """Which rows of phi (k, dim) are passive handshakes (amplitude and frequency features 0)."""
+    return np.all(np.atleast_2d(phi)[:, :2] == 0.0, axis=1)
 
 
 def ideal_point_reward_difference(

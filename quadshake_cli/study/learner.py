@@ -88,9 +88,11 @@ class StudyLearner:
             "best_candidate": int(best.index),
             "best": {k: float(v) for k, v in best.parameters.items()},
         }
-        if self.settings.model == "ideal_point":
+        if self.settings.model != "linear":
             ideal = parameters(belief.mean_ideal_point, self.ranges)
             out["ideal_point"] = dict(zip(PARAMETERS, (float(v) for v in ideal), strict=True))
+        if self.settings.model == "ideal_point_lead":
+            out["lead"] = float(belief.leads.mean())  # how much a passive robot feels like theirs
         return out
 
     def display(self, event: dict[str, Any]) -> list[tuple[str, str]]:

@@ -306,7 +306,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
 
     le = top.section("learner")
     learner = {
-        "model": le.choice("model", ("linear", "ideal_point"), "linear"),
+        "model": le.choice("model", ("linear", "ideal_point", "ideal_point_lead"), "linear"),
         "beta": le.number("beta", 1.0, positive=True, high=1000),
         "samples": le.number("samples", 100, integer=True, low=1, high=100_000),
         "burnin": le.number("burnin", 200, integer=True, low=0, high=1_000_000),
@@ -316,7 +316,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         "optimum": le.choice("optimum", ("candidates", "continuous"), "candidates"),
         "sampler": le.choice("sampler", ("resample_move", "single_chain"), "resample_move"),
     }
-    if learner["optimum"] == "continuous" and learner["model"] != "ideal_point":
+    if learner["optimum"] == "continuous" and learner["model"] == "linear":
         raise le.fail(
             "optimum", "continuous", "candidates, or model: ideal_point for a continuous optimum"
         )

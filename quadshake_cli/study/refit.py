@@ -12,7 +12,13 @@ from quadshake_cli.study.protocol import protocol_from_mapping
 from quadshake_cli.study.records import SessionRecords
 from quadshake_cli.study.session import Session
 
-MODELS = {"linear": "linear", "ideal-point": "ideal_point", "ideal_point": "ideal_point"}
+MODELS = {
+    "linear": "linear",
+    "ideal-point": "ideal_point",
+    "ideal_point": "ideal_point",
+    "ideal-point-lead": "ideal_point_lead",
+    "ideal_point_lead": "ideal_point_lead",
+}
 
 
 @dataclass(frozen=True)
@@ -45,13 +51,13 @@ class Refit:
 def refit_session(records: SessionRecords, model: str) -> Refit:
     """The optimum of the session's training answers under `model` (linear or ideal-point)."""
     if model not in MODELS:
-        raise StudyError(f"--model {model!r}: choose linear or ideal-point")
+        raise StudyError(f"--model {model!r}: choose linear, ideal-point or ideal-point-lead")
     session = Session.from_events(records.events())
     protocol = protocol_from_mapping(session.started["protocol"], source=str(records.path))
     settings = protocol.learner_settings()
     chosen = MODELS[model]
     settings = replace(
-        settings, model=chosen, optimum="continuous" if chosen == "ideal_point" else "candidates"
+        settings, model=chosen, optimum="candidates" if chosen == "linear" else "continuous"
     )
     learner = StudyLearner(settings, protocol.ranges, session.candidates, session.seed)
     answers = [

@@ -235,6 +235,10 @@ def test_list_show_refit_and_a_corrupted_summary(cli, tmp_path: Path):
     refit = cli("session", "refit", "21", "--model", "ideal-point", "--sessions-dir", str(tmp_path))
     assert refit.code == 0, refit.err
     assert "90 % credible interval of amplitude_cm" in refit.out
+    lead = cli(
+        "session", "refit", "21", "--model", "ideal-point-lead", "--sessions-dir", str(tmp_path)
+    )
+    assert lead.code == 0 and "refitted with model ideal_point_lead" in lead.out, lead.err
     # A corrupted summary is reported in one line and never overwritten.
     path = tmp_path / "21" / "session.yaml"
     path.write_text("status: [broken\n")
