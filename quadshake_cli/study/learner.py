@@ -109,5 +109,7 @@ class StudyLearner:
             if ideal is not None:
                 text += f", ideal {ideal:.2f}"
             rows.append((name, f"{weight}  {text}".strip()))
+        if "lead" in event:  # ideal_point_lead: how much a passive robot feels like their own shake
+            rows.append(("lead", f"λ {event['lead']:.2f}"))
         rows.append(("answers", str(event.get("answers", 0))))
         return rows
