@@ -34,18 +34,11 @@ def robot_address(options: BackendOptions) -> tuple[str | None, int | None]:
     """The Go1's address: the flags, else the bench config's network.robot_ip / robot_port."""
     ip, port = options.robot_ip, options.robot_port
     if options.bench_config is not None and (ip is None or port is None):
-        import yaml
+        from quadshake_cli.hal.go1.settings import bench_address
 
-        try:
-            network = (yaml.safe_load(Path(options.bench_config).read_text()) or {}).get(
-                "network"
-            ) or {}
-        except (OSError, yaml.YAMLError, AttributeError) as exc:
-            from quadshake_cli.hal.go1.settings import ConfigError
-
-            raise ConfigError(f"cannot read bench config {options.bench_config}: {exc}") from None
-        ip = ip if ip is not None else network.get("robot_ip")
-        port = port if port is not None else network.get("robot_port")
+        named_ip, named_port = bench_address(options.bench_config)
+        ip = ip if ip is not None else named_ip
+        port = port if port is not None else named_port
     return ip, port
 
 

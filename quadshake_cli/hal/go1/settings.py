@@ -4,7 +4,8 @@ A *bench config* is a YAML file with the same two sections, holding what one lab
 beyond the shipped defaults (a longer watchdog on a loaded laptop, the CRC transform a firmware
 wants, ...). It is named by the environment variable ``QUADSHAKE_GO1_CONFIG`` or passed
 explicitly; its keys replace the shipped ones, section by section. The robot's address never
-has a default here: it always comes from --robot-ip / --robot-port.
+has a default here: it comes from --robot-ip / --robot-port, or from a bench config passed
+explicitly (:func:`bench_address`; never from the shipped file or the environment variable).
 """
 
 from __future__ import annotations
@@ -79,3 +80,12 @@ def load_go1_settings(
         )
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"Go1 settings ({', '.join(map(str, files))}): {exc}") from exc
+
+
+def bench_address(bench_config: Path | str) -> tuple[str | None, int | None]:
+    """network.robot_ip / robot_port of an explicitly given bench config (None where absent)."""
+    path = Path(bench_config)
+    network = _read(path).get("network") or {}
+    if not isinstance(network, Mapping):
+        raise ConfigError(f"{path}: network: must be a mapping")
+    return network.get("robot_ip"), network.get("robot_port")
