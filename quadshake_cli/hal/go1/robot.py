@@ -119,8 +119,8 @@ class PawBehaviour:
         self._hold_cmd: LowCmd | None = None
 
     def _between(self, q: tuple[float, float, float]) -> LowCmd:
-        """Once the handshake is done, until the next behaviour: hold the FR joints where they are with the
-        motors' own PD (kp, kd) on top of the last torque (N·m), so the paw does not move.
+        """Once the handshake is done, until the next behaviour: hold the FR joints where they
+        are with the motors' own PD (kp, kd) on top of the last torque (N·m), so the paw stays.
 
         Holding it by joint PD rather than in torque mode tells a waiting person (and the
         emulator's) that the robot is not waiting for a grasp yet: only ``perform`` waits in
@@ -139,7 +139,7 @@ class PawBehaviour:
         sm = self.machine
         if sm is not None and self.done.is_set():
             return self._between(q)
-        if sm is None or self.done.is_set():
+        if sm is None:  # holding the paw at its nominal position (prepare)
             p_d, k, name = self.p_nom, self.controller.waiting_stiffness, WAITING
         else:
             target = sm.target()
