@@ -23,6 +23,7 @@ from quadshake_cli.hal.sim.posture import (
     PoseSettings,
     design,
     glide,
+    joint_pd,
     raise_paw,
     sit_down,
     stand_up,
@@ -228,13 +229,12 @@ class SimRobot:
 
     def _support_torques(self, q: list[float], dq: list[float]) -> list[float]:
         """Joint PD towards the sitting pose on FL, RR, RL; zeros for FR (N·m, clamped)."""
-        kp, kd = self.pose_settings.kp_nm_per_rad, self.pose_settings.kd_nms_per_rad
-        target, lim = self.poses.paw, GO1_TORQUE_LIMITS_12
-        tau = [0.0, 0.0, 0.0]
-        for i in range(3, 12):
-            t = kp * (target[i] - q[i]) - kd * dq[i]
-            tau.append(-lim[i] if t < -lim[i] else (lim[i] if t > lim[i] else t))
-        return tau
+        ps = self.pose_settings
+        held = joint_pd(
+            self.poses.paw[3:], q[3:], dq[3:], ps.kp_nm_per_rad, ps.kd_nms_per_rad,
+            GO1_TORQUE_LIMITS_12[3:],
+        )  # fmt: skip
+        return [0.0, 0.0, 0.0, *held]
 
     def _damp(self, steps: int = 200) -> None:
         w = self.world
@@ -364,7 +364,7 @@ class SimRobot:
             out = cartesian_pd(q_fr, dq_fr, p_d, target.stiffness, ctrl)
             tq = out.tau
             tau = [tq[0], tq[1], tq[2]]
-            for i, q_t, lm in support:
+            for i, q_t, lm in support:  # posture.joint_pd, inlined: this runs every millisecond
                 s = states[i]
                 t = kp_s * (q_t - s[0]) - kd_s * s[1]
                 tau.append(-lm if t < -lm else (lm if t > lm else t))
