@@ -22,7 +22,7 @@ import numpy as np
 from quadshake_cli.handshake.params import Handshake, ParameterRanges
 from quadshake_cli.learning.features import as_parameters, features, parameters
 from quadshake_cli.learning.optimum import maximize_separable_quadratic
-from quadshake_cli.learning.user_model import sigmoid
+from quadshake_cli.learning.user_model import passive_mask, sigmoid
 
 Params = Handshake | Sequence[float] | np.ndarray
 
@@ -90,11 +90,10 @@ class SimulatedUser:
 
     def utility(self, params: Params | Sequence[Handshake]) -> np.ndarray | float:
         """U of one handshake (→ float) or of an (n, 3) parameter array / Handshake list (→ (n,))."""
-        x = as_parameters(params)
-        phi = features(x, self.ranges)
+        phi = features(as_parameters(params), self.ranges)
         gap = (phi - self.ideal_features) ** 2
         if self.leads:  # a passive robot follows the person: only its stiffness is felt
-            passive = np.all(np.asarray(x, dtype=float)[..., :2] == 0.0, axis=-1)
+            passive = passive_mask(phi).reshape(phi.shape[:-1])
             gap = np.where(passive[..., None], gap * np.array([0.0, 0.0, 1.0]), gap)
         u = -gap @ self.weights
         return float(u) if np.ndim(u) == 0 else u

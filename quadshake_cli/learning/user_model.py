@@ -103,9 +103,7 @@ class AnswerArrays:
                 strict[i] = 1.0
         difference = np.ascontiguousarray((first - second).T)
         square_difference = np.ascontiguousarray((second**2 - first**2).T)
-        passive = np.all(first[:, :2] == 0.0, axis=1).astype(float) - np.all(
-            second[:, :2] == 0.0, axis=1
-        ).astype(float)
+        passive = passive_mask(first).astype(float) - passive_mask(second).astype(float)
         return cls(
             first, second, strict, tie, difference, square_difference, bool(not tie.any()), passive
         )
