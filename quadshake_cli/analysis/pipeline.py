@@ -110,16 +110,6 @@ def figure_tasks(data, out_dir: Path, samples: int = 3) -> list[Callable[[], Pat
     return tasks
 
 
-def write_figures(
-    data, out_dir: Path, samples: int = 3, beliefs: bool = True, workers: int | None = 1
-) -> list[Path]:
-    """Belief evolution (unless beliefs=False), then the figure_tasks (on ``workers`` processes)."""
-    from quadshake_cli.analysis.batch import run_parallel
-
-    paths = write_belief_figures(data, out_dir) if beliefs else []
-    return paths + run_parallel(figure_tasks(data, out_dir, samples), workers)
-
-
 def analyze(
     sessions_dir: Path,
     out_dir: Path,
