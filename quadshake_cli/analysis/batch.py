@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import TypeVar
 
@@ -93,23 +94,16 @@ def _compute(
     while_waiting: Callable[[], None] | None,
 ) -> list[Outcome]:
     workers = default_workers() if workers is None else max(1, int(workers))
-    if workers == 1 or len(jobs) < 2:
-        if while_waiting is not None:
-            while_waiting()
-        return [_run(job, fs) for job in jobs]
-    from quadshake_cli.analysis.dtw import kernel_available
+    if workers > 1 and len(jobs) > 1:
+        from quadshake_cli.analysis.dtw import kernel_available
 
-    kernel_available()  # build the kernel once here, not in every worker at the same time
-    preload()  # and import scipy.signal once, before the workers fork
+        kernel_available()  # build the kernel once here, not in every worker at the same time
+        preload()  # and import scipy.signal once, before the workers fork
     # ~16 chunks per worker: few round trips, and the last ones short enough (~0.5 s for a
     # 25-subject study) that the workers finish together
     size = max(1, -(-len(jobs) // (16 * workers)))
-    chunks = [jobs[i : i + size] for i in range(0, len(jobs), size)]
-    with worker_pool(workers) as pool:
-        futures = [pool.submit(_run_chunk, chunk, fs) for chunk in chunks]
-        if while_waiting is not None:
-            while_waiting()
-        return [outcome for future in futures for outcome in future.result()]
+    chunks = [partial(_run_chunk, jobs[i : i + size], fs) for i in range(0, len(jobs), size)]
+    return [outcome for chunk in run_parallel(chunks, workers, while_waiting) for outcome in chunk]
 
 
 def worker_pool(workers: int):
