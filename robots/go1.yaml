@@ -1,4 +1,4 @@
-# Unitree Go1 settings used by both backends. Numbers from ../shared/specs/go1-model.md, which quotes
+# Unitree Go1 settings used by both backends. Numbers from docs/specs/go1-model.md, which quotes
 # unitreerobotics/unitree_ros (BSD-3-Clause) and unitree_legged_sdk go1_const.h (BSD-3-Clause).
 name: go1
 urdf: go1.urdf
@@ -44,7 +44,7 @@ network:
 
 poses:
   # The sitting pose is designed by inverse kinematics on a chosen base pose (hal/sim/posture.py), after the
-  # pose that a probe of PyBullet's A1 found stable (shared/specs/pybullet-notes.md, "sit30"): the rump rests
+  # pose that a probe of PyBullet's A1 found stable (docs/specs/pybullet-notes.md, "sit30"): the rump rests
   # on both rear thighs, the front-left foot is down near the midline, the FR paw is raised.
   stand:
     q_rad: [0.0, 0.8, -1.6]         # rad, (hip, thigh, calf) of every leg

@@ -1,7 +1,7 @@
 """Exact dynamic time warping (symmetric1, |x − y| local cost), compiled kernel with a numpy fallback.
 
 ``D(x, y) = min over warping paths P of Σ_(i,j)∈P |x[i] − y[j]|`` with steps (1,0), (0,1), (1,1) of
-weight 1, from (0, 0) to (n−1, m−1), no window, no normalisation (see specs/metrics.md). The unit of D
+weight 1, from (0, 0) to (n−1, m−1), no window, no normalisation (see docs/specs/metrics.md). The unit of D
 is the unit of the inputs (metres for foot heights).
 
 Two exact implementations walk the same anti-diagonals with the same floating-point operations, so

@@ -1,4 +1,4 @@
-"""Per-handshake metrics, exactly as specs/metrics.md defines them.
+"""Per-handshake metrics, exactly as docs/specs/metrics.md defines them.
 
 All signals are 1-D arrays sampled at ``fs`` Hz over the shaking window. Foot heights are metres,
 torques N·m, frequencies Hz, phases rad, errors %.
@@ -317,7 +317,7 @@ def mean_abs_torque(tau: np.ndarray) -> float:
 def mean_abs_power(tau: np.ndarray, dq: np.ndarray) -> float:
     """Σ over joints of mean_t |τ_j·q̇_j| in W (mechanical power; the paper's Fig. 8 "power").
 
-    Not defined in specs/metrics.md; an addition, reported beside the torque.
+    Not defined in docs/specs/metrics.md; an addition, reported beside the torque.
     """
     tau, dq = np.asarray(tau, dtype=float), np.asarray(dq, dtype=float)
     if tau.shape != dq.shape:

@@ -1,7 +1,7 @@
 """Per-handshake metrics of earlier analyses, so that analysing a study again (after one more
 subject, or to redraw a table) computes only what is new.
 
-A recording CSV is written once and never changed (DESIGN.md), so an entry is keyed by the file's
+A recording CSV is written once and never changed, so an entry is keyed by the file's
 absolute path, size and modification time (ns), the passive flag and the sampling rate given;
 the whole cache is dropped when the code or the libraries that compute the metrics change (a hash
 of their sources and versions). It is one JSON file, written atomically; a cache that cannot be

@@ -1,4 +1,4 @@
-"""Go1 leg forward kinematics, analytic Jacobian and inverse kinematics (go1-model.md §5).
+"""Go1 leg forward kinematics, analytic Jacobian and inverse kinematics (docs/specs/go1-model.md §5).
 
 Leg frame: origin at the hip-roll (abduction) joint, axes parallel to the trunk (x forward, y left,
 z up). Joint order (hip, thigh, calf), radians. Side sign: −1 for right legs (FR, RR), +1 for left.

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-#: Go1 motor torque limits (hip, thigh, calf), N·m (go1-model.md §4).
+#: Go1 motor torque limits (hip, thigh, calf), N·m (docs/specs/go1-model.md §4).
 GO1_TORQUE_LIMITS_NM: tuple[float, float, float] = (23.7, 23.7, 35.55)
 
 

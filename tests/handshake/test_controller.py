@@ -7,7 +7,7 @@ from quadshake_cli.handshake.settings import ControllerSettings
 
 
 def test_pd_law_matches_a_hand_computation():
-    # At q = (0, 0.67, −1.3): p = (−0.0068, −0.08, −0.3391) and J from go1-model.md.
+    # At q = (0, 0.67, −1.3): p = (−0.0068, −0.08, −0.3391) and J from docs/specs/go1-model.md.
     q, dq = (0.0, 0.67, -1.3), (0.1, -0.2, 0.3)
     p = np.asarray(foot_position(q))
     jac = np.asarray(jacobian(q))

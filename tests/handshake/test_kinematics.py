@@ -14,7 +14,7 @@ from quadshake_cli.handshake.kinematics import (
     shake_axis,
 )
 
-# Worked values for the FR leg (s = −1) from go1-model.md §5.
+# Worked values for the FR leg (s = −1) from docs/specs/go1-model.md §5.
 WORKED = [
     ((0, 0, 0), (0, -0.08, -0.426), [[0, -0.426, -0.213], [0.426, 0, 0], [-0.08, 0, 0]]),
     (

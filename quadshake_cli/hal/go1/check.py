@@ -44,7 +44,7 @@ class CheckThresholds:
     battery %, fail / warn below; warn_temp_c / overheat_c: °C, warn / fail at or above;
     position_margin_rad: rad, a joint this close to a limit is a warning; beyond_rad: rad past
     a limit that counts as a failure. The SDK limits are soft: the calf's mechanical stop
-    (URDF, go1-model.md §4) lies at −2.818 rad, 0.097 rad past the SDK's −2.721, and a Go1 lying
+    (URDF, docs/specs/go1-model.md §4) lies at −2.818 rad, 0.097 rad past the SDK's −2.721, and a Go1 lying
     down (or collapsing in damping) rests there — normal before standing, so only a warning.
     0.12 rad = that gap plus 0.02 rad of sensor noise; farther out means a calibration fault."""
 

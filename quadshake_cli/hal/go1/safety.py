@@ -1,7 +1,7 @@
 """The Go1 backend's last line of defence: every command clamped, and guards that damp the legs.
 
-Facts from ``shared/specs/go1-model.md`` §4 (joint limits: the SDK Safety ones; torques; speeds) and
-``go1-lowlevel-udp.md`` §6–§7 (damping = mode 0x00; PositionLimit, PowerProtect, PositionProtect).
+Facts from ``docs/specs/go1-model.md`` §4 (joint limits: the SDK Safety ones; torques; speeds) and
+``docs/specs/go1-lowlevel-udp.md`` §6–§7 (damping = mode 0x00; PositionLimit, PowerProtect, PositionProtect).
 
 A command is *within limits* (``violations`` returns nothing) when, for motors 0–11:
 mode is 0x0A or 0x00; |tau| ≤ the joint's torque limit; 0 ≤ kp ≤ kp_max; 0 ≤ kd ≤ kd_max;

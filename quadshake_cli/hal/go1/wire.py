@@ -1,6 +1,6 @@
 """Unitree Go1 low-level UDP wire format: 614-byte LowCmd, 807-byte LowState, their CRC.
 
-Facts from ``shared/specs/go1-lowlevel-udp.md`` (§2–§5). Everything is little-endian and packed. The
+Facts from ``docs/specs/go1-lowlevel-udp.md`` (§2–§5). Everything is little-endian and packed. The
 fixed-point command fields are formed in float32 and truncated toward zero, like Unitree's SDK, but
 *after clamping* to what the field can represent, so wrap-around is impossible (the SDK wraps:
 tau = 128 N·m becomes −128 N·m there). Physical limits are not this module's job; see ``safety.py``.

@@ -1,7 +1,7 @@
 """A least-squares sine fit: the amplitude and frequency a tracking test reads off a trajectory.
 
 The study's own estimators (quadshake_cli.analysis.metrics) are the reference for reports; this one
-is the probe's method (pybullet-notes.md), used by the simulator's tests.
+is the probe's method (docs/specs/pybullet-notes.md), used by the simulator's tests.
 """
 
 from __future__ import annotations

@@ -36,7 +36,9 @@ from quadshake_cli.hal.go1.wire import (
     encode_low_cmd,
 )
 
-VECTORS = json.loads((Path(__file__).parent / "data" / "go1-lowcmd-vectors.json").read_text())
+VECTORS = json.loads(
+    (Path(__file__).parents[3] / "docs" / "specs" / "go1-lowcmd-vectors.json").read_text()
+)
 LIMITS = SafetyLimits()
 SIT_Q = (-0.123, 0.086, -1.898, -0.510, 1.285, -1.570, 0.017, 1.291, -2.522, -0.017, 1.291, -2.522)
 

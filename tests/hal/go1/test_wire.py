@@ -40,7 +40,9 @@ from quadshake_cli.hal.go1.wire import (
     encrypt_crc_word,
 )
 
-VECTORS = json.loads((Path(__file__).parent / "data" / "go1-lowcmd-vectors.json").read_text())
+VECTORS = json.loads(
+    (Path(__file__).parents[3] / "docs" / "specs" / "go1-lowcmd-vectors.json").read_text()
+)
 NAMES = VECTORS["conventions"]["motor_order"]
 CMD_VECTORS = {v["name"]: v for v in VECTORS["lowcmd_vectors"]}
 STATE_VECTOR = VECTORS["lowstate_vectors"][0]
