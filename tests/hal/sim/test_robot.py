@@ -93,12 +93,17 @@ def test_no_hand_never_trips_and_times_out_clearly(robot: SimRobot) -> None:
     robot.hand = None
     robot.grasp_timeout_s = 10.0
     try:
-        with pytest.raises(GraspTimeout, match="no grasp detected in 10 s"):
+        with pytest.raises(GraspTimeout, match="no grasp detected in 10 s") as caught:
             robot.perform(HANDSHAKE_A)
     finally:
         robot.grasp_timeout_s = 60.0
-    # what the detector saw over those 10 s: the paw held its torques to within a few per cent
-    # of nominal after settling, far from the 150 % threshold
+    # what the detector saw over those 10 s: after settling (1 s) and the nominal window (1 s),
+    # every FR torque stayed within a few per cent of its nominal value, far from the 150 % rule
+    rec = caught.value.recording
+    assert rec.t[-1] == pytest.approx(10.0, abs=0.01)
+    nominal = np.abs(rec.tau[(rec.t >= 1.0) & (rec.t < 2.0)].mean(axis=0))
+    later = np.abs(rec.tau[rec.t >= 2.0])
+    assert np.all(later.max(axis=0) / nominal < 1.03)
 
 
 def test_deviation_detector_sees_a_push_that_unloads_gravity(robot: SimRobot) -> None:
