@@ -26,9 +26,7 @@ from quadshake_cli.learning import (
     IdealPointBelief,
     LearnerSettings,
     LinearBelief,
-    ReferenceLinearBelief,
     SimulatedUser,
-    dense_sphere_posterior_mean,
     features,
     make_belief,
     optimum,
@@ -36,6 +34,10 @@ from quadshake_cli.learning import (
 )
 from quadshake_cli.learning.simulate import paper_candidates, run_training, validation_win_rate
 from quadshake_cli.learning.user_model import Answer, AnswerArrays
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from support.dense_posterior import dense_sphere_posterior_mean  # noqa: E402 (the tests' oracles)
+from support.reference_belief import ReferenceLinearBelief  # noqa: E402
 
 RANGES = ParameterRanges()
 SUBJECT_BETA = (

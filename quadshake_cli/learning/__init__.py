@@ -11,7 +11,6 @@ Refit a finished session under another model (what `quadshake session refit` doe
 """
 
 from quadshake_cli.learning.belief import SampleBelief
-from quadshake_cli.learning.brute_force import dense_sphere_posterior, dense_sphere_posterior_mean
 from quadshake_cli.learning.features import (
     PARAMETER_NAMES,
     feature_scale,
@@ -24,7 +23,6 @@ from quadshake_cli.learning.linear import LinearBelief
 from quadshake_cli.learning.model import fit_belief, make_belief
 from quadshake_cli.learning.optimum import OptimumResult, optimum
 from quadshake_cli.learning.query import mutual_information, pair_diversity, select_query
-from quadshake_cli.learning.reference import ReferenceLinearBelief
 from quadshake_cli.learning.settings import LearnerSettings
 from quadshake_cli.learning.simulated_user import SimulatedUser
 from quadshake_cli.learning.user_model import Answer, log_sigmoid
@@ -37,11 +35,8 @@ __all__ = [
     "LearnerSettings",
     "LinearBelief",
     "OptimumResult",
-    "ReferenceLinearBelief",
     "SampleBelief",
     "SimulatedUser",
-    "dense_sphere_posterior",
-    "dense_sphere_posterior_mean",
     "feature_scale",
     "features",
     "fit_belief",

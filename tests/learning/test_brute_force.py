@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
-
-from quadshake_cli.learning.brute_force import (
+from support.dense_posterior import (
     dense_sphere_posterior,
     dense_sphere_posterior_mean,
     fibonacci_sphere,
 )
+
 from quadshake_cli.learning.user_model import Answer
 
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
+from support.dense_posterior import dense_sphere_posterior_mean
 
-from quadshake_cli.learning.brute_force import dense_sphere_posterior_mean
 from quadshake_cli.learning.linear import LinearBelief
 from quadshake_cli.learning.user_model import Answer
 

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
+from support.reference_belief import ReferenceLinearBelief, dataset_log_likelihood
 
 from quadshake_cli.learning.linear import LinearBelief
-from quadshake_cli.learning.reference import ReferenceLinearBelief, dataset_log_likelihood
 from quadshake_cli.learning.user_model import Answer
 
 

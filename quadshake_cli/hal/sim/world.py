@@ -13,18 +13,11 @@ import os
 from pathlib import Path
 from typing import Any
 
+from quadshake_cli.paths import robots_dir  # noqa: F401 (re-exported: callers import it from here)
+
 LEGS = ("FR", "FL", "RR", "RL")
 JOINTS = tuple(f"{leg}_{part}_joint" for leg in LEGS for part in ("hip", "thigh", "calf"))
 GRAVITY_MPS2 = 9.81
-
-
-def robots_dir() -> Path:
-    """Folder holding go1.urdf / go1.yaml (from the wheel or the repository)."""
-    try:
-        from quadshake_cli.paths import robots_dir as packaged
-    except ImportError:  # pragma: no cover - before paths.py existed
-        return Path(__file__).resolve().parents[3] / "robots"
-    return packaged()
 
 
 @contextlib.contextmanager

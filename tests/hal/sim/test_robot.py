@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 import pytest
+from support.sine_fit import sine_fit
 
 from quadshake_cli.hal.robot import GraspTimeout, Robot
 from quadshake_cli.hal.sim.hand import HandParams
 from quadshake_cli.hal.sim.robot import SimRobot
-from quadshake_cli.hal.sim.sine_fit import sine_fit
 from quadshake_cli.hal.sim.world import roll_pitch
 from quadshake_cli.handshake.params import Handshake
 from quadshake_cli.handshake.settings import GraspSettings
