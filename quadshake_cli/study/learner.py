@@ -11,8 +11,8 @@ from typing import Any
 import numpy as np
 
 from quadshake_cli.handshake.params import Handshake, ParameterRanges
+from quadshake_cli.seeds import Purpose, generator
 
-SEED_BELIEF, SEED_QUERY = 7, 11
 ANSWER_CODES = {"A": 0, "B": 1, "equal": None}
 PARAMETERS = ("amplitude_cm", "frequency_hz", "stiffness")
 UNITS = {"amplitude_cm": "cm", "frequency_hz": "Hz", "stiffness": "N/m"}
@@ -36,7 +36,7 @@ class StudyLearner:
         """The belief after these (A, B, answer) triples, answer in A / B / equal."""
         from quadshake_cli.learning import Answer, fit_belief
 
-        rng = np.random.default_rng([self.seed, SEED_BELIEF, len(answers)])
+        rng = generator(self.seed, Purpose.BELIEF, len(answers))
         coded = [Answer.from_handshakes(a, b, ANSWER_CODES[x], self.ranges) for a, b, x in answers]
         return fit_belief(self.settings, coded, rng)
 
@@ -44,7 +44,7 @@ class StudyLearner:
         """Indices of the next pair of candidates (never one already asked while others remain)."""
         from quadshake_cli.learning import select_query
 
-        rng = np.random.default_rng([self.seed, SEED_QUERY, trial])
+        rng = generator(self.seed, Purpose.QUERY, trial)
         pairs = [tuple(sorted(p)) for p in asked]
         i, j = select_query(self.settings.query, belief, self.candidate_features, pairs, rng)
         return int(i), int(j)
