@@ -169,7 +169,7 @@ class ControlLoop:
         self._running.set()
         self._old_switch = sys.getswitchinterval()
         sys.setswitchinterval(min(self._old_switch, _GIL_SWITCH_S))
-        self._thread = threading.Thread(target=self._run, name="go1-control-loop", daemon=True)
+        self._thread = threading.Thread(target=self.run, name="go1-control-loop", daemon=True)
         self._thread.start()
 
     def stop(self, damping_ticks: int = 20) -> None:
@@ -183,8 +183,21 @@ class ControlLoop:
             sys.setswitchinterval(self._old_switch)
             self._old_switch = None
 
-    # -- the thread -----------------------------------------------------------------------------
-    def _run(self) -> None:
+    def request_stop(self, damping_ticks: int = 20) -> None:
+        """Ask the loop to end after damping_ticks ticks of damping (from inside the loop too)."""
+        self._damping_tail = damping_ticks
+        self._running.clear()
+
+    # -- the loop ---------------------------------------------------------------------------------
+    def run(self, between: Callable[[], None] | None = None) -> None:
+        """Run the loop in the calling thread until ``stop()`` / ``request_stop()``.
+
+        between: called once per tick after the command went out and the answer was awaited
+        (the control process handles its channel there); an exception in it trips the safety
+        layer like a broken behaviour.
+        """
+        if threading.current_thread() is not self._thread:  # start() already set it
+            self._running.set()
         sched = PeriodicScheduler(self.period_s, clock=self.clock)
         link, safety, stats = self.link, self.safety, self.stats
         last_tick: float | None = None
@@ -219,6 +232,12 @@ class ControlLoop:
                 stats.record(tick - last_tick if last_tick is not None else 0.0, rtt)
                 stats.missed = sched.missed
                 last_tick = tick
+                if between is not None:
+                    try:
+                        between()
+                    except Exception as exc:
+                        self.error = exc
+                        safety.trip(f"control process error: {type(exc).__name__}: {exc}")
         except BaseException as exc:  # pragma: no cover - last resort: damp and report
             self.error = exc
             safety.trip(f"control loop crashed: {type(exc).__name__}: {exc}")

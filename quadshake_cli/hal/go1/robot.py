@@ -1,195 +1,40 @@
 """`Go1Robot`: the `Robot` interface over Unitree's low-level UDP protocol.
 
-Composition, not inheritance: a UdpLink (wire + address), a Safety layer (clamps, guards,
-watchdog) and a ControlLoop thread; the robot's lifecycle only swaps *behaviours* in the loop:
-
-* ``Glide`` — smooth-step joint targets for all 12 motors, tracked by the motors' own PD
-  (q target, Kp, Kd in the command): stand → sit → paw, and back.
-* ``PawBehaviour`` — the handshake: the shared core's state machine and Cartesian PD on the FR leg,
-  sent as pure torque (Kp = Kd = 0 with the stop sentinels), joint PD holding the sit on the others;
-  the grasp detector is fed the FR motors' *measured* torques (tauEst).
+Composition, not inheritance: the 1 kHz loop, the UDP link and the safety layer (clamps, guards,
+watchdog) live in a control process of their own (control_process.py), started by ``prepare``
+and spoken to through one pipe; the robot's lifecycle only sends it *behaviours*
+(behaviours.py): glides stand → sit → paw and back, the paw hold, and each handshake. The session
+process may stall (screen, learner, garbage collector) without the robot noticing; if it dies,
+the control process damps the legs and exits.
 
 State changes are reported to ``on_state`` from the caller's thread, never from the loop.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
-import queue
-import threading
 import time
-from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from quadshake_cli.hal.go1.link import LinkError, RobotAddress, UdpLink
-from quadshake_cli.hal.go1.loop import ControlLoop
-from quadshake_cli.hal.go1.safety import GuardSettings, Safety, SafetyLimits
-from quadshake_cli.hal.go1.wire import (
-    MODE_SERVO,
-    N_JOINTS,
-    N_MOTORS,
-    POS_STOP_F,
-    VEL_STOP_F,
-    LowCmd,
-    LowState,
-    MotorCmd,
+from quadshake_cli.hal.go1.control_process import (
+    ControlConfig,
+    ControlProcess,
+    ControlProcessGone,
+    GlideSpec,
+    HandshakeResult,
+    HandshakeSpec,
+    PawHoldSpec,
 )
-from quadshake_cli.hal.recording import STATES, Recording, RecordingBuffer
+from quadshake_cli.hal.go1.link import LinkError, LinkStats, RobotAddress
+from quadshake_cli.hal.go1.safety import GuardSettings, SafetyLimits
+from quadshake_cli.hal.recording import Recording
 from quadshake_cli.hal.robot import BackendUnavailable, GraspTimeout, RobotFault, StateListener
-from quadshake_cli.handshake.controller import cartesian_pd
 from quadshake_cli.handshake.params import Handshake
 from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
-from quadshake_cli.handshake.state_machine import DONE, SHAKING, WAITING, HandshakeStateMachine
-from quadshake_cli.handshake.trajectory import height_on_axis, smoothstep
+from quadshake_cli.handshake.state_machine import WAITING
 
-_RESERVED = (MotorCmd(),) * (N_MOTORS - N_JOINTS)
-_STATE_INDEX = {name: i for i, name in enumerate(STATES)}
-
-
-def joint_pd_cmd(target: Sequence[float], kp: float, kd: float, first: int = 0) -> list[MotorCmd]:
-    """Motor commands holding joints first..11 at ``target`` (rad) with the motors' own PD."""
-    return [MotorCmd(MODE_SERVO, target[i], 0.0, 0.0, kp, kd) for i in range(first, N_JOINTS)]
-
-
-class Glide:
-    """Smooth-step all 12 joint targets from ``start`` (None: the measured pose at the first tick)
-    to ``end`` over duration_s, then keep holding ``end``. ``done`` is set on arrival."""
-
-    def __init__(
-        self, start: Sequence[float] | None, end: Sequence[float], duration_s: float, kp: float,
-        kd: float,
-    ) -> None:  # fmt: skip
-        self.start = None if start is None else tuple(start)
-        self.end = tuple(end)
-        self.duration_s = max(1e-9, duration_s)
-        self.kp, self.kd = kp, kd
-        self.t0: float | None = None
-        self.done = threading.Event()
-
-    def __call__(self, state: LowState, t_s: float) -> LowCmd:
-        if self.t0 is None:
-            self.t0 = t_s
-            if self.start is None:
-                self.start = tuple(m.q for m in state.motors[:N_JOINTS])
-        u = (t_s - self.t0) / self.duration_s
-        if u >= 1.0:
-            self.done.set()
-            target = self.end
-        else:
-            s = smoothstep(u)
-            target = tuple(a + (b - a) * s for a, b in zip(self.start, self.end, strict=True))
-        return LowCmd(joint_pd_cmd(target, self.kp, self.kd) + list(_RESERVED))
-
-
-class PawBehaviour:
-    """The FR leg under the shared core; the other legs hold ``support`` (rad) by joint PD.
-
-    machine: the handshake state machine (None: just hold the paw at p_nom with waiting stiffness
-    for ``hold_s`` seconds); buffer: where each step is recorded; timeout_s: waiting limit.
-    """
-
-    def __init__(
-        self,
-        controller: ControllerSettings,
-        p_nom: tuple[float, float, float],
-        support: Sequence[float],
-        kp: float,
-        kd: float,
-        machine: HandshakeStateMachine | None = None,
-        buffer: RecordingBuffer | None = None,
-        timeout_s: float = math.inf,
-        hold_s: float = math.inf,
-    ) -> None:
-        self.controller = controller
-        self.p_nom = p_nom
-        self.support = joint_pd_cmd(support, kp, kd, first=3) + list(_RESERVED)
-        self.machine = machine
-        self.buffer = buffer
-        self.timeout_steps = (
-            math.inf if math.isinf(timeout_s) else round(timeout_s / controller.dt_s)
-        )
-        self.hold_steps = math.inf if math.isinf(hold_s) else round(hold_s / controller.dt_s)
-        self.steps = 0
-        self.timed_out = False
-        self.done = threading.Event()
-        self.events: queue.SimpleQueue[str] = queue.SimpleQueue()
-        self._axis_pitch: float | None = None
-        self.kp, self.kd = kp, kd
-        self._last_tau = (0.0, 0.0, 0.0)
-        self._hold_cmd: LowCmd | None = None
-
-    def _between(self, q: tuple[float, float, float]) -> LowCmd:
-        """Once the handshake is done, until the next behaviour: hold the FR joints where they
-        are with the motors' own PD (kp, kd) on top of the last torque (N·m), so the paw stays.
-
-        Holding it by joint PD rather than in torque mode tells a waiting person (and the
-        emulator's) that the robot is not waiting for a grasp yet: only ``perform`` waits in
-        torque mode, so the grasp detector measures its nominal torques on a free paw.
-        """
-        if self._hold_cmd is None:
-            tau = self._last_tau
-            fr = [MotorCmd(MODE_SERVO, q[i], 0.0, tau[i], self.kp, self.kd) for i in range(3)]
-            self._hold_cmd = LowCmd(fr + list(self.support))
-        return self._hold_cmd
-
-    def __call__(self, state: LowState, t_s: float) -> LowCmd:
-        m = state.motors
-        q = (m[0].q, m[1].q, m[2].q)
-        dq = (m[0].dq, m[1].dq, m[2].dq)
-        sm = self.machine
-        if sm is not None and self.done.is_set():
-            return self._between(q)
-        if sm is None:  # holding the paw at its nominal position (prepare)
-            p_d, k, name = self.p_nom, self.controller.waiting_stiffness, WAITING
-        else:
-            target = sm.target()
-            p_d, k, name = target.p_d, target.stiffness, target.state
-        out = cartesian_pd(q, dq, p_d, k, self.controller)
-        t0, t1, t2 = out.tau
-        cmd = LowCmd(
-            [
-                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t0, 0.0, 0.0),
-                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t1, 0.0, 0.0),
-                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t2, 0.0, 0.0),
-                *self.support,
-            ]
-        )
-        if self.done.is_set():
-            return cmd
-        self._last_tau = (t0, t1, t2)
-        self.steps += 1
-        if sm is None:
-            if self.steps >= self.hold_steps:
-                self.done.set()
-            return cmd
-        pitch = state.imu.rpy[1]
-        tau_est = (m[0].tau_est, m[1].tau_est, m[2].tau_est)
-        if self.buffer is not None:
-            axis = pitch if self._axis_pitch is None else self._axis_pitch
-            self.buffer.append(
-                (self.steps - 1) * self.controller.dt_s,
-                _STATE_INDEX.get(name, 0),
-                p_d,
-                out.p,
-                out.v,
-                q,
-                dq,
-                tau_est,
-                height_on_axis(p_d, self.p_nom, axis),
-                height_on_axis(out.p, self.p_nom, axis),
-                pitch,
-            )
-        new = sm.advance(tau_est, pitch)
-        if new != name:
-            if new == SHAKING:
-                self._axis_pitch = sm.pitch_rad
-            self.events.put(new)
-            if new == DONE:
-                self.done.set()
-        elif name == WAITING and self.steps >= self.timeout_steps:
-            self.timed_out = True
-            self.done.set()
-        return cmd
+STAND_RAMP_S = 0.5  # s over which the first glide's Kp/Kd rise from 0 (no torque step)
 
 
 class Go1Robot:
@@ -198,10 +43,13 @@ class Go1Robot:
     controller, grasp: the protocol's settings; return_s: s to glide back; grasp_timeout_s: s of
     waiting before GraspTimeout; local_port / local_host: our UDP end; poses: stand/sit/paw
     settings (robots/go1.yaml); limits, guards, encrypt_crc: the safety layer and the CRC form
-    (None: from robots/go1.yaml and the bench config, see hal/go1/settings.py); connect_timeout_s: s to wait for the first LowState; stand_s: s to
-    glide from the pose found to standing; release_s: s the paw is held still by joint PD after
-    a handshake before the next wait may start (the person notices the end and lets go, ~0.35 s,
-    before the grasp detector measures the free paw's nominal torques).
+    (None: from robots/go1.yaml and the bench config, see hal/go1/settings.py);
+    connect_timeout_s: s to wait for the first LowState; stand_s: s to glide from the pose found
+    to standing; release_s: s the paw is held still by joint PD after a handshake before the
+    next wait may start (the person notices the end and lets go, ~0.35 s, before the grasp
+    detector measures the free paw's nominal torques); realtime: let the control process ask for
+    real-time scheduling (control_process.ask_realtime; never needed for safety).
+    local_host: the interface to bind ("": the one the OS routes to the robot, never all).
     """
 
     def __init__(
@@ -221,7 +69,7 @@ class Go1Robot:
         connect_timeout_s: float = 1.0,
         stand_s: float = 2.0,
         release_s: float = 0.6,
-        clock: Callable[[], float] = time.perf_counter,
+        realtime: bool = True,
     ) -> None:
         if robot_ip is None or robot_port is None:
             raise BackendUnavailable(
@@ -256,10 +104,8 @@ class Go1Robot:
         self.stand_s = stand_s
         self.release_s = release_s
         self._ended_s: float | None = None  # time.monotonic() when the last handshake ended
-        self.clock = clock
-        self.link: UdpLink | None = None
-        self.safety: Safety | None = None
-        self.loop: ControlLoop | None = None
+        self._realtime = realtime
+        self.control: ControlProcess | None = None
         self._prepared = False
         self.sit_attitude: tuple[float, float] | None = None
 
@@ -271,21 +117,26 @@ class Go1Robot:
         self.close()
 
     def _open(self) -> None:
-        if self.loop is not None and self.loop.running:
+        if self.control is not None and self.control.alive:
             return
+        self.close()
+        config = ControlConfig(
+            address=self.address,
+            limits=self.limits,
+            guards=self.guards,
+            controller=self.controller,
+            local_host=self.local_host,
+            local_port=self.local_port,
+            encrypt_crc=self.encrypt_crc,
+            realtime=self.realtime,
+        )
+        control = ControlProcess(config)
         try:
-            self.link = UdpLink(
-                self.address, self.local_port, self.local_host, self.encrypt_crc, self.clock
-            )
-        except LinkError as exc:
+            control.start()
+        except ControlProcessGone as exc:
             raise BackendUnavailable(str(exc)) from exc
-        self.safety = Safety(self.limits, self.guards, self.clock)
-        self.loop = ControlLoop(self.link, self.safety, self.controller.rate_hz, self.clock)
-        self.loop.start()
-        deadline = time.monotonic() + self.connect_timeout_s
-        while self.link.last_state is None and time.monotonic() < deadline:
-            time.sleep(0.005)
-        if self.link.last_state is None:
+        self.control = control
+        if not control.wait_status(lambda s: s.state is not None, self.connect_timeout_s):
             self.close()
             raise BackendUnavailable(
                 f"no LowState from the robot at {self.address} within "
@@ -293,52 +144,77 @@ class Go1Robot:
                 "right address?)"
             )
 
-    def _run(self, behaviour, done: threading.Event, timeout_s: float | None = None) -> None:
-        """Install behaviour and wait for ``done``; RobotFault as soon as the safety layer trips."""
-        loop, safety = self.loop, self.safety
-        assert loop is not None and safety is not None
-        loop.set_behaviour(behaviour)
+    def _control(self) -> ControlProcess:
+        if self.control is None:
+            raise RobotFault("the control process is not running; the legs are damped")
+        return self.control
+
+    def _fault_check(self, control: ControlProcess) -> None:
+        """RobotFault when the control process reports a fault or has ended."""
+        if control.fault is not None:
+            self._prepared = False
+            raise RobotFault(f"{control.fault}; the legs are damped")
+        if not control.alive:
+            self._prepared = False
+            raise RobotFault("the control process ended; the legs are damped")
+
+    def _send(self, *msg) -> None:
+        try:
+            self._control().send(*msg)
+        except ControlProcessGone as exc:
+            self._prepared = False
+            raise RobotFault(f"{exc}; the legs are damped") from exc
+
+    def _start(self, spec) -> int:
+        try:
+            return self._control().run(spec)
+        except ControlProcessGone as exc:
+            self._prepared = False
+            raise RobotFault(f"{exc}; the legs are damped") from exc
+
+    def _run(self, spec, timeout_s: float | None = None) -> None:
+        """Run a behaviour and wait for it; RobotFault as soon as the control process faults."""
+        control = self._control()
+        ident = self._start(spec)
+        done = control.done(ident)
         deadline = math.inf if timeout_s is None else time.monotonic() + timeout_s
         while not done.wait(0.005):
-            if safety.check_link() is not None or safety.fault is not None:
-                self._prepared = False
-                raise RobotFault(f"{safety.fault}; the legs are damped")
-            if not loop.running:
-                self._prepared = False
-                raise RobotFault(f"the control loop stopped ({loop.error}); the legs are damped")
+            self._fault_check(control)
             if time.monotonic() > deadline:
                 raise RobotFault("a posture transition did not finish in time")
-        if safety.fault is not None:
-            self._prepared = False
-            raise RobotFault(f"{safety.fault}; the legs are damped")
+        control.result(ident)
+        if control.fault is not None:
+            self._fault_check(control)
 
     def prepare(self) -> None:
         """Stand up from wherever the robot is, sit on the rear legs, raise the FR paw."""
         self._open()
-        safety = self.safety
-        assert safety is not None
-        if safety.fault is not None:
-            raise RobotFault(f"{safety.fault}; call close() and start again")
+        control = self._control()
+        if control.fault is not None:
+            raise RobotFault(f"{control.fault}; call close() and start again")
         ps, poses = self.pose_settings, self.poses
         kp, kd = ps.kp_nm_per_rad, ps.kd_nms_per_rad
-        safety.tilt.clear_reference()
-        for i, (start, end, duration) in enumerate(
-            (
-                (None, poses.stand, self.stand_s),
-                (poses.stand, poses.stand, ps.stand_settle_s),
-                (poses.stand, poses.sit, ps.sit_s),
-                (poses.sit, poses.paw, ps.paw_s),
-            )
-        ):
-            glide = Glide(start, end, duration, kp, kd)
-            self._run(glide, glide.done, timeout_s=duration + 5.0)
+        self._send("tilt_reference", None)
+        steps = (
+            (None, poses.stand, self.stand_s, STAND_RAMP_S),
+            (poses.stand, poses.stand, ps.stand_settle_s, 0.0),
+            (poses.stand, poses.sit, ps.sit_s, 0.0),
+            (poses.sit, poses.paw, ps.paw_s, 0.0),
+        )
+        for i, (start, end, duration, ramp) in enumerate(steps):
+            spec = GlideSpec(_floats(start), _floats(end), duration, kp, kd, ramp)
+            self._run(spec, timeout_s=ramp + duration + 5.0)
             if i == 1:  # standing and settled: from here on no joint belongs near its limit
-                safety.arm_position_protect()
-        hold = PawBehaviour(self.controller, poses.p_nom, poses.paw, kp, kd, hold_s=ps.paw_hold_s)
-        self._run(hold, hold.done, timeout_s=ps.paw_hold_s + 5.0)
-        rpy = self.link.last_state.imu.rpy  # type: ignore[union-attr]
+                self._send("arm_position", True)
+        hold = PawHoldSpec(_floats(poses.p_nom), _floats(poses.paw), kp, kd, ps.paw_hold_s)
+        self._run(hold, timeout_s=ps.paw_hold_s + 5.0)
+        control.wait_status(lambda s: s.host_s > time.monotonic() - 0.01, 0.2)
+        state = control.last_state
+        if state is None:
+            raise RobotFault("no LowState after preparing; the legs are damped")
+        rpy = state.imu.rpy
         self.sit_attitude = (rpy[0], rpy[1])
-        safety.tilt.set_reference(rpy[0], rpy[1])
+        self._send("tilt_reference", (rpy[0], rpy[1]))
         self._prepared = True
 
     def perform(self, handshake: Handshake, on_state: StateListener | None = None) -> Recording:
@@ -346,25 +222,17 @@ class Go1Robot:
         if not self._prepared:
             self.prepare()
         ps = self.pose_settings
-        sm = HandshakeStateMachine(
-            handshake, self.poses.p_nom, self.controller, self.grasp, self.return_s
-        )
-        buffer = RecordingBuffer(
-            round((self.grasp_timeout_s + handshake.duration_s + self.return_s + 1) * 1000),
-            self.controller.rate_hz,
-        )
-        paw = PawBehaviour(
-            self.controller,
-            self.poses.p_nom,
-            self.poses.paw,
+        spec = HandshakeSpec(
+            handshake,
+            _floats(self.poses.p_nom),
+            _floats(self.poses.paw),
             ps.kp_nm_per_rad,
             ps.kd_nms_per_rad,
-            machine=sm,
-            buffer=buffer,
-            timeout_s=self.grasp_timeout_s,
+            self.grasp,
+            self.return_s,
+            self.grasp_timeout_s,
         )
-        loop, safety = self.loop, self.safety
-        assert loop is not None and safety is not None
+        control = self._control()
         if self._ended_s is not None:
             # the last handshake's paw is still held by joint PD: let the person let go first
             time.sleep(max(0.0, self._ended_s + self.release_s - time.monotonic()))
@@ -372,33 +240,32 @@ class Go1Robot:
             on_state(WAITING)
         t_wall0 = time.perf_counter()
         self._ended_s = None
-        loop.set_behaviour(paw)
+        ident = self._start(spec)
+        done = control.done(ident)
         try:
-            while not paw.done.wait(0.005):
-                self._drain(paw, on_state)
-                if safety.check_link() is not None or safety.fault is not None:
-                    raise RobotFault(f"{safety.fault}; the legs are damped")
-                if not loop.running:
-                    raise RobotFault(f"the control loop stopped ({loop.error})")
-            self._drain(paw, on_state)
+            while not done.wait(0.005):
+                self._drain(control, ident, on_state)
+                self._fault_check(control)
+            self._drain(control, ident, on_state)
             self._ended_s = time.monotonic()
-            if safety.fault is not None:
-                raise RobotFault(f"{safety.fault}; the legs are damped")
+            self._fault_check(control)
         except RobotFault:
             self._prepared = False
             raise
-        link = self.link
-        meta = {
+        result = control.result(ident)
+        assert isinstance(result, HandshakeResult)
+        recording = result.recording
+        recording.meta = {
             "backend": "go1",
             "robot": str(self.address),
             "handshake": handshake.as_dict(),
             "grasp_detector": self.grasp.detector,
             "tau_source": "tauEst",
             "wall_s": time.perf_counter() - t_wall0,
-            "link": {**vars(link.stats), "dropped": link.stats.dropped} if link is not None else {},
+            "link": result.link,
+            "realtime": control.realtime,
         }
-        recording = buffer.recording(sm.grasp_s, meta)
-        if paw.timed_out:
+        if result.timed_out:
             error = GraspTimeout(
                 f"no grasp detected in {self.grasp_timeout_s:g} s of waiting "
                 f"({self.grasp.detector} rule); the paw is at its waiting pose"
@@ -408,44 +275,57 @@ class Go1Robot:
         return recording
 
     @staticmethod
-    def _drain(paw: PawBehaviour, on_state: StateListener | None) -> None:
-        while True:
-            try:
-                event = paw.events.get_nowait()
-            except queue.Empty:
-                return
+    def _drain(control: ControlProcess, ident: int, on_state: StateListener | None) -> None:
+        for event in control.events(ident):
             if on_state is not None:
                 on_state(event)
 
     def relax(self) -> None:
         """Lower the paw and sit with four feet down."""
-        if self.loop is None or not self._prepared:
+        if self.control is None or not self._prepared:
             return
         ps = self.pose_settings
-        glide = Glide(None, self.poses.sit, ps.paw_s, ps.kp_nm_per_rad, ps.kd_nms_per_rad)
-        self._run(glide, glide.done, timeout_s=ps.paw_s + 5.0)
+        glide = GlideSpec(None, _floats(self.poses.sit), ps.paw_s, ps.kp_nm_per_rad,
+                          ps.kd_nms_per_rad)  # fmt: skip
+        self._run(glide, timeout_s=ps.paw_s + 5.0)
         self._prepared = False
 
     def stop(self) -> None:
-        """Damp every motor now (any thread, idempotent): the safety layer latches a fault."""
-        if self.safety is not None:
-            self.safety.trip("stop requested")
+        """Damp every motor now (any thread, idempotent): the control process latches a fault."""
+        if self.control is not None:
+            # a control process that has ended sent damping on its way out
+            with contextlib.suppress(ControlProcessGone):
+                self.control.send("trip", "stop requested")
         self._prepared = False
 
     def close(self) -> None:
-        """Damp, stop the loop, close the link. Safe to call twice."""
-        if self.loop is not None:
-            self.loop.set_behaviour(None)
-            self.loop.stop()
-            self.loop = None
-        if self.link is not None:
-            self.link.close()
-            self.link = None
+        """Damp, end the control process. Safe to call twice."""
+        if self.control is not None:
+            self.control.close()
+            self.control = None
         self._prepared = False
 
     # -- figures for the operator -----------------------------------------------------------------
+    @property
+    def fault(self) -> str | None:
+        """The control process's latched fault (None: none, or not running)."""
+        return None if self.control is None else self.control.fault
+
+    @property
+    def link_stats(self) -> LinkStats | None:
+        """The link's counters as last reported by the control process."""
+        status = None if self.control is None else self.control.status
+        return None if status is None else status.link
+
+    @property
+    def realtime(self) -> bool:
+        return self._realtime
+
     def timing(self) -> dict[str, float]:
-        """The loop's timing so far (see ControlLoop / LoopStats.summary)."""
-        if self.loop is None:
-            return {}
-        return self.loop.stats.summary(self.loop.period_s)
+        """The loop's timing as last reported (see ControlLoop / LoopStats.summary)."""
+        status = None if self.control is None else self.control.status
+        return {} if status is None else dict(status.timing)
+
+
+def _floats(values) -> tuple[float, ...] | None:
+    return None if values is None else tuple(float(v) for v in values)

@@ -70,7 +70,7 @@ def test_handshake_completes_with_loss_and_jitter() -> None:
     with emulator(faults) as emu, robot(emu.address[1]) as go1:
         go1.prepare()
         rec = go1.perform(SHAKE)
-        link = go1.link.stats
+        link = go1.link_stats
     assert rec.grasp_s is not None and rec.shaking_s == pytest.approx(1.0, abs=0.002)
     assert emu.stats.dropped > 0.1 * emu.stats.applied
     assert link.bad_crc > 0 and emu.stats.limit_violations == 0

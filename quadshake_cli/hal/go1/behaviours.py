@@ -1,0 +1,192 @@
+"""What the Go1 does each tick of the control loop: the *behaviours* the control process runs.
+
+* ``Glide`` — smooth-step joint targets for all 12 motors, tracked by the motors' own PD
+  (q target, Kp, Kd in the command): stand → sit → paw, and back. Kp and Kd ramp in over
+  ``ramp_s`` (Unitree's examples ramp their gains over hundreds of cycles), so a glide that starts
+  from an unknown pose never steps the torque.
+* ``PawBehaviour`` — the handshake: the shared core's state machine and Cartesian PD on the FR leg,
+  sent as pure torque (Kp = Kd = 0 with the stop sentinels), joint PD holding the sit on the others;
+  the grasp detector is fed the FR motors' *measured* torques (tauEst).
+
+A behaviour is a callable ``(state, t_s) -> LowCmd`` (see loop.Behaviour); it runs inside the
+control process (control_process.py) and reports through ``done`` and ``events``.
+"""
+
+from __future__ import annotations
+
+import math
+import queue
+import threading
+from collections.abc import Sequence
+
+from quadshake_cli.hal.go1.wire import (
+    MODE_SERVO,
+    N_JOINTS,
+    N_MOTORS,
+    POS_STOP_F,
+    VEL_STOP_F,
+    LowCmd,
+    LowState,
+    MotorCmd,
+)
+from quadshake_cli.hal.recording import STATES, RecordingBuffer
+from quadshake_cli.handshake.controller import cartesian_pd
+from quadshake_cli.handshake.settings import ControllerSettings
+from quadshake_cli.handshake.state_machine import DONE, SHAKING, WAITING, HandshakeStateMachine
+from quadshake_cli.handshake.trajectory import height_on_axis, smoothstep
+
+_RESERVED = (MotorCmd(),) * (N_MOTORS - N_JOINTS)
+_STATE_INDEX = {name: i for i, name in enumerate(STATES)}
+
+
+def joint_pd_cmd(target: Sequence[float], kp: float, kd: float, first: int = 0) -> list[MotorCmd]:
+    """Motor commands holding joints first..11 at ``target`` (rad) with the motors' own PD."""
+    return [MotorCmd(MODE_SERVO, target[i], 0.0, 0.0, kp, kd) for i in range(first, N_JOINTS)]
+
+
+class Glide:
+    """Smooth-step all 12 joint targets from ``start`` (None: the measured pose at the first tick)
+    to ``end`` over duration_s, then keep holding ``end``. ``done`` is set on arrival.
+
+    ramp_s: s over which Kp (N·m/rad) and Kd (N·m·s/rad) first rise linearly from 0 to their
+    values while the target stays at ``start`` (0: at once); the glide's duration_s follows.
+    """
+
+    def __init__(
+        self, start: Sequence[float] | None, end: Sequence[float], duration_s: float, kp: float,
+        kd: float, ramp_s: float = 0.0,
+    ) -> None:  # fmt: skip
+        self.start = None if start is None else tuple(start)
+        self.end = tuple(end)
+        self.duration_s = max(1e-9, duration_s)
+        self.kp, self.kd = kp, kd
+        self.ramp_s = max(0.0, ramp_s)
+        self.t0: float | None = None
+        self.done = threading.Event()
+
+    def __call__(self, state: LowState, t_s: float) -> LowCmd:
+        if self.t0 is None:
+            self.t0 = t_s
+            if self.start is None:
+                self.start = tuple(m.q for m in state.motors[:N_JOINTS])
+        elapsed = t_s - self.t0
+        gain = 1.0 if elapsed >= self.ramp_s else elapsed / self.ramp_s
+        u = max(0.0, elapsed - self.ramp_s) / self.duration_s
+        if u >= 1.0:
+            self.done.set()
+            target = self.end
+        else:
+            s = smoothstep(u)
+            target = tuple(a + (b - a) * s for a, b in zip(self.start, self.end, strict=True))
+        return LowCmd(joint_pd_cmd(target, self.kp * gain, self.kd * gain) + list(_RESERVED))
+
+
+class PawBehaviour:
+    """The FR leg under the shared core; the other legs hold ``support`` (rad) by joint PD.
+
+    machine: the handshake state machine (None: just hold the paw at p_nom with waiting stiffness
+    for ``hold_s`` seconds); buffer: where each step is recorded; timeout_s: waiting limit.
+    """
+
+    def __init__(
+        self,
+        controller: ControllerSettings,
+        p_nom: tuple[float, float, float],
+        support: Sequence[float],
+        kp: float,
+        kd: float,
+        machine: HandshakeStateMachine | None = None,
+        buffer: RecordingBuffer | None = None,
+        timeout_s: float = math.inf,
+        hold_s: float = math.inf,
+    ) -> None:
+        self.controller = controller
+        self.p_nom = p_nom
+        self.support = joint_pd_cmd(support, kp, kd, first=3) + list(_RESERVED)
+        self.machine = machine
+        self.buffer = buffer
+        self.timeout_steps = (
+            math.inf if math.isinf(timeout_s) else round(timeout_s / controller.dt_s)
+        )
+        self.hold_steps = math.inf if math.isinf(hold_s) else round(hold_s / controller.dt_s)
+        self.steps = 0
+        self.timed_out = False
+        self.done = threading.Event()
+        self.events: queue.SimpleQueue[str] = queue.SimpleQueue()
+        self._axis_pitch: float | None = None
+        self.kp, self.kd = kp, kd
+        self._last_tau = (0.0, 0.0, 0.0)
+        self._hold_cmd: LowCmd | None = None
+
+    def _between(self, q: tuple[float, float, float]) -> LowCmd:
+        """Once the handshake is done, until the next behaviour: hold the FR joints where they
+        are with the motors' own PD (kp, kd) on top of the last torque (N·m), so the paw stays.
+
+        Holding it by joint PD rather than in torque mode tells a waiting person (and the
+        emulator's) that the robot is not waiting for a grasp yet: only ``perform`` waits in
+        torque mode, so the grasp detector measures its nominal torques on a free paw.
+        """
+        if self._hold_cmd is None:
+            tau = self._last_tau
+            fr = [MotorCmd(MODE_SERVO, q[i], 0.0, tau[i], self.kp, self.kd) for i in range(3)]
+            self._hold_cmd = LowCmd(fr + list(self.support))
+        return self._hold_cmd
+
+    def __call__(self, state: LowState, t_s: float) -> LowCmd:
+        m = state.motors
+        q = (m[0].q, m[1].q, m[2].q)
+        dq = (m[0].dq, m[1].dq, m[2].dq)
+        sm = self.machine
+        if sm is not None and self.done.is_set():
+            return self._between(q)
+        if sm is None:  # holding the paw at its nominal position (prepare)
+            p_d, k, name = self.p_nom, self.controller.waiting_stiffness, WAITING
+        else:
+            target = sm.target()
+            p_d, k, name = target.p_d, target.stiffness, target.state
+        out = cartesian_pd(q, dq, p_d, k, self.controller)
+        t0, t1, t2 = out.tau
+        cmd = LowCmd(
+            [
+                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t0, 0.0, 0.0),
+                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t1, 0.0, 0.0),
+                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t2, 0.0, 0.0),
+                *self.support,
+            ]
+        )
+        if self.done.is_set():
+            return cmd
+        self._last_tau = (t0, t1, t2)
+        self.steps += 1
+        if sm is None:
+            if self.steps >= self.hold_steps:
+                self.done.set()
+            return cmd
+        pitch = state.imu.rpy[1]
+        tau_est = (m[0].tau_est, m[1].tau_est, m[2].tau_est)
+        if self.buffer is not None:
+            axis = pitch if self._axis_pitch is None else self._axis_pitch
+            self.buffer.append(
+                (self.steps - 1) * self.controller.dt_s,
+                _STATE_INDEX.get(name, 0),
+                p_d,
+                out.p,
+                out.v,
+                q,
+                dq,
+                tau_est,
+                height_on_axis(p_d, self.p_nom, axis),
+                height_on_axis(out.p, self.p_nom, axis),
+                pitch,
+            )
+        new = sm.advance(tau_est, pitch)
+        if new != name:
+            if new == SHAKING:
+                self._axis_pitch = sm.pitch_rad
+            self.events.put(new)
+            if new == DONE:
+                self.done.set()
+        elif name == WAITING and self.steps >= self.timeout_steps:
+            self.timed_out = True
+            self.done.set()
+        return cmd
