@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import time
+from pathlib import Path
 
 import typer
 
@@ -126,9 +127,28 @@ def emulate_cmd(
         None, "--shake-s", help="s the person expects the robot to shake (default: the protocol's)."
     ),
     gui: bool = typer.Option(False, "--gui", help="Open the PyBullet viewer."),
+    lockstep: bool = typer.Option(
+        False,
+        "--lockstep",
+        help="One physics step per command (default: the robot's own 1 kHz clock).",
+    ),
+    hold_ms: float = typer.Option(
+        50.0,
+        "--hold-ms",
+        help="ms a command is kept when none follows, then the motors go passive.",
+    ),
+    friction_nm: float = typer.Option(
+        0.0, "--friction-nm", help="Coulomb friction opposing each joint's motion, N·m."
+    ),
+    tau_noise_nm: float = typer.Option(
+        0.0, "--tau-noise-nm", help="Standard deviation of the noise on the reported tauEst, N·m."
+    ),
+    journal: Path = typer.Option(
+        None, "--journal", help="Append one JSON line per switch to/from damping (for tests)."
+    ),
 ) -> None:
     """A Go1 on loopback: answer Unitree's low-level UDP protocol from the PyBullet model (Ctrl-C stops)."""
-    from quadshake_cli.hal.go1.emulator import Faults, HandTiming, run_emulator
+    from quadshake_cli.hal.go1.emulator import Faults, HandTiming, MotorModel, run_emulator
     from quadshake_cli.hal.robot import BackendUnavailable
     from quadshake_cli.study.protocol import load_protocol
 
@@ -144,6 +164,9 @@ def emulate_cmd(
         )
         if silence_after is not None and silence_after < 0:
             raise ValueError("--silence-after must be ≥ 0")
+        if not 0.0 <= hold_ms <= 1000.0:
+            raise ValueError(f"--hold-ms {hold_ms:g}: expected 0–1000 ms")
+        motor = MotorModel(friction_nm=friction_nm, noise_nm=tau_noise_nm, seed=subject_seed or 0)
         p = load_protocol(protocol)
         timing = HandTiming(
             shake_s=p.ranges.duration_s if shake_s is None else shake_s,
@@ -180,13 +203,16 @@ def emulate_cmd(
         running.append(emulator)
         h, p_ = emulator.address
         env.message(
-            f"go1 emulator on {h}:{p_}: {who}; faults: {', '.join(on) or 'none'}; Ctrl-C to stop"
+            f"go1 emulator on {h}:{p_}: {who}; faults: {', '.join(on) or 'none'}; "
+            f"{'lock-step' if lockstep else 'own 1 kHz clock'}; Ctrl-C to stop"
         )
 
+    journal_file = None if journal is None else open(journal, "a", encoding="utf-8")  # noqa: SIM115
     try:
         run_emulator(
             host, port, faults, hand, seed=subject_seed or 0, gui=gui, timing=timing,
-            on_ready=ready,
+            on_ready=ready, realtime=not lockstep, motor=motor, journal=journal_file,
+            hold_s=hold_ms / 1000.0,
         )  # fmt: skip
     except OSError as exc:
         raise BackendUnavailable(f"cannot listen on {host}:{port}: {exc}") from exc
@@ -200,6 +226,9 @@ def emulate_cmd(
                 f"{st.silenced} silenced"
             )
         raise
+    finally:
+        if journal_file is not None:
+            journal_file.close()
 
 
 @app.command("check")

@@ -79,6 +79,41 @@ def motor_torques(
     return out
 
 
+@dataclass(frozen=True)
+class MotorModel:
+    """The motor between the commanded torque and the joint, and what it reports.
+
+    friction_nm: Coulomb friction (N·m) opposing each joint's motion, smoothed over
+    ±friction_speed_radps (rad/s) so that a joint at rest feels none; noise_nm: standard deviation
+    (N·m) of Gaussian noise on the reported tauEst (the motor's estimate from its current, not the
+    command); seed: the noise's randomness. Zeros (the default) report the applied torque exactly.
+    Neither value is a measured Go1 figure: docs/operator.md lists this among the emulator's limits.
+    """
+
+    friction_nm: float = 0.0
+    friction_speed_radps: float = 0.05
+    noise_nm: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        values = (self.friction_nm, self.noise_nm)
+        if (
+            not all(math.isfinite(v) and v >= 0 for v in values)
+            or not self.friction_speed_radps > 0
+        ):
+            raise ValueError("motor model: friction and noise must be finite and ≥ 0 N·m")
+
+    def at_joint(self, tau: Sequence[float], dq: Sequence[float]) -> list[float]:
+        """The torque (N·m) reaching each joint: the motor's minus friction."""
+        f, v = self.friction_nm, self.friction_speed_radps
+        return [t - f * math.tanh(w / v) for t, w in zip(tau, dq, strict=True)]
+
+    def tau_est(self, tau: Sequence[float], rng: np.random.Generator) -> list[float]:
+        """The tauEst (N·m) the motors report for the torques they apply."""
+        noise = rng.normal(0.0, self.noise_nm, len(tau))
+        return [t + float(n) for t, n in zip(tau, noise, strict=True)]
+
+
 class Plant(Protocol):
     """Something that takes one LowCmd, advances one control period and reports the LowState."""
 
@@ -127,7 +162,8 @@ class Faults:
 class EmulatorStats:
     """received: datagrams; rejected: invalid LowCmds (not applied); answered: LowStates sent;
     dropped / corrupted / truncated: fault injection; limit_violations: valid LowCmds that break
-    the safety limits (applied anyway, as a robot would); silenced: not answered after N."""
+    the safety limits (applied anyway, as a robot would); silenced: not answered after N;
+    missed_periods: periods of the real-time clock the emulator itself overran."""
 
     received: int = 0
     rejected: int = 0
@@ -138,11 +174,18 @@ class EmulatorStats:
     truncated: int = 0
     limit_violations: int = 0
     silenced: int = 0
+    missed_periods: int = 0
 
 
 class Go1Emulator:
     """The UDP side. plant: the simulated robot; host/port: where to listen; faults: injection;
-    rng: randomness of the faults; limits: what counts as a limit violation."""
+    rng: randomness of the faults; limits: what counts as a limit violation; journal: a text file
+    that gets one JSON line ({"t_mono_s", "damping", "received"}) each time the commands switch
+    between damping and not (time.monotonic(), comparable across processes on one machine).
+
+    Two ways to serve: ``serve`` (lock-step: one physics step per command received, the
+    plant stands still while no command comes) and ``serve_realtime`` (the robot's own clock).
+    """
 
     def __init__(
         self,
@@ -153,8 +196,11 @@ class Go1Emulator:
         rng: np.random.Generator | None = None,
         limits: SafetyLimits | None = None,
         accept_encrypted_crc: bool = True,
+        journal=None,
     ) -> None:
         self.plant = plant
+        self.journal = journal  # a text file: one JSON line per damping on/off change
+        self._damping: bool | None = None
         self.faults = faults or Faults()
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.limits = limits or SafetyLimits()
@@ -189,21 +235,48 @@ class Go1Emulator:
                 raise
             return decode_low_cmd(data, encrypt_crc=True)
 
-    def handle(self, data: bytes, source: tuple[str, int], now_s: float) -> None:
-        """Validate, apply and answer one datagram (the reply may be queued for later)."""
-        st, faults, rng = self.stats, self.faults, self.rng
+    def accept(self, data: bytes) -> LowCmd | None:
+        """Validate one datagram: the LowCmd, or None (counted as rejected)."""
+        st = self.stats
         st.received += 1
         try:
             cmd = self._decode(data)
         except WireError:
             st.rejected += 1
-            return
+            return None
         if violations(cmd, self.limits):
             st.limit_violations += 1
+        self._note_damping(cmd)
+        return cmd
+
+    def _note_damping(self, cmd: LowCmd) -> None:
+        """Journal each change between damping (all 12 leg motors in mode 0x00) and not."""
+        damping = all(cmd.motors[i].mode != MODE_SERVO for i in range(N_JOINTS))
+        if damping != self._damping:
+            self._damping = damping
+            if self.journal is not None:
+                import json
+                import time
+
+                record = {"t_mono_s": time.monotonic(), "damping": damping,
+                          "received": self.stats.received}  # fmt: skip
+                self.journal.write(json.dumps(record) + "\n")
+                self.journal.flush()
+
+    def handle(self, data: bytes, source: tuple[str, int], now_s: float) -> None:
+        """Validate, apply and answer one datagram (the reply may be queued for later)."""
+        cmd = self.accept(data)
+        if cmd is None:
+            return
         with self._lock:
             state = self.plant.apply(cmd)
-        st.applied += 1
+        self.stats.applied += 1
         self.last_cmd, self.last_state = cmd, state
+        self.answer(state, source, now_s)
+
+    def answer(self, state: LowState, source: tuple[str, int], now_s: float) -> None:
+        """Send one LowState to source through the fault injection (maybe later, maybe never)."""
+        st, faults, rng = self.stats, self.faults, self.rng
         if faults.silence_after is not None and st.answered >= faults.silence_after:
             st.silenced += 1
             return
@@ -264,9 +337,56 @@ class Go1Emulator:
                     self.handle(data, source, clock())
             self._flush_due(clock())
 
-    def start(self) -> Go1Emulator:
-        """Serve in a background thread."""
-        self._thread = threading.Thread(target=self.serve, name="go1-emulator", daemon=True)
+    def serve_realtime(self, rate_hz: float = 1000.0, hold_s: float = 0.05) -> None:
+        """Serve on the robot's own clock until ``stop()``: every 1/rate_hz s the plant advances
+        one step whether or not a command came, as a real robot's physics does.
+
+        Each period the newest valid LowCmd that arrived is applied and answered (one LowState
+        per command, through the fault injection); without a new one the last command is kept
+        for hold_s (s), then the motors go passive (damping): a dead client is visible, the
+        robot sags. A period the emulator itself overran is skipped, not replayed.
+        """
+        import time
+
+        from quadshake_cli.hal.go1.loop import PeriodicScheduler
+        from quadshake_cli.hal.go1.safety import damping_cmd
+
+        self._running.set()
+        sock = self._sock
+        sched = PeriodicScheduler(1.0 / rate_hz)
+        passive = damping_cmd()
+        last_cmd: LowCmd = passive
+        last_cmd_s = -math.inf
+        while self._running.is_set():
+            now = sched.wait_next()
+            newest: tuple[LowCmd, tuple[str, int]] | None = None
+            while True:
+                try:
+                    data, source = sock.recvfrom(4096)
+                except (BlockingIOError, InterruptedError):
+                    break
+                except OSError:
+                    break
+                cmd = self.accept(data)
+                if cmd is not None:
+                    newest = (cmd, source)
+            if newest is not None:
+                last_cmd, last_cmd_s = newest[0], now
+            applied = last_cmd if now - last_cmd_s <= hold_s else passive
+            with self._lock:
+                state = self.plant.apply(applied)
+            self.last_state = state
+            if newest is not None:
+                self.stats.applied += 1
+                self.last_cmd = newest[0]
+                self.answer(state, newest[1], time.perf_counter())
+            self._flush_due(time.perf_counter())
+        self.stats.missed_periods = sched.missed
+
+    def start(self, realtime: bool = False) -> Go1Emulator:
+        """Serve in a background thread (realtime: on the robot's own clock, see serve_realtime)."""
+        target = self.serve_realtime if realtime else self.serve
+        self._thread = threading.Thread(target=target, name="go1-emulator", daemon=True)
         self._thread.start()
         while not self._running.is_set():
             threading.Event().wait(0.001)
@@ -304,6 +424,8 @@ class PyBulletPlant:
     joints still by the motors' PD: not torque mode, so the person does not reach then (they
     would grasp before the next wait's detector has measured its nominal torques on a free paw).
     rng: the hand's randomness. gui: PyBullet's viewer. battery_soc: %, reported in every state.
+    motor: what the motors add between the commanded torque and the joint (MotorModel: friction
+    opposing the motion, noise on the reported tauEst).
     """
 
     def __init__(
@@ -318,6 +440,7 @@ class PyBulletPlant:
         poses=None,
         battery_soc: int = 90,
         prepare_hold_s: float | None = None,
+        motor: MotorModel | None = None,
     ) -> None:
         from quadshake_cli.hal.sim.posture import PoseSettings, design, stand_up
         from quadshake_cli.hal.sim.world import SimWorld, robots_dir
@@ -333,6 +456,8 @@ class PyBulletPlant:
         self.cue_quiet_s = cue_quiet_s
         self.hand_hold_s = hand_hold_s
         self.battery_soc = int(battery_soc)
+        self.motor = motor or MotorModel()
+        self._motor_rng = np.random.default_rng(self.motor.seed)
         # after a posture glide the paw is held still (poses.paw.hold_s) before waiting starts,
         # and the commands of that hold look exactly like waiting: the person waits it out too
         self.prepare_hold_s = (
@@ -408,9 +533,10 @@ class PyBulletPlant:
         push = self._update_hand(cmd)
         if push is not None:
             w.apply_foot_force("FR", push[0], push[1])
-        w.step(tau)
+        motor = self.motor
+        w.step(motor.at_joint(tau, dq) if motor.friction_nm else tau)
         self.t_s += self.dt_s
-        return self._state(tau)
+        return self._state(motor.tau_est(tau, self._motor_rng) if motor.noise_nm else tau)
 
     def _state(self, tau: list[float]) -> LowState:
         from quadshake_cli.hal.sim.world import quat_to_matrix, roll_pitch
@@ -491,11 +617,17 @@ def run_emulator(
     gui: bool = False,
     timing: HandTiming | None = None,
     on_ready: Callable[[Go1Emulator], None] | None = None,
+    realtime: bool = True,
+    motor: MotorModel | None = None,
+    journal=None,
+    hold_s: float = 0.05,
 ) -> EmulatorStats:
     """Serve a PyBullet Go1 on host:port until interrupted; the final counters.
 
     hand: the person's HandParams (None: nobody grasps); timing: when they reach and let go;
     on_ready: called with the emulator once it listens (the CLI prints its status line there).
+    realtime: the robot's own 1 kHz clock (serve_realtime, hold_s) rather than lock-step;
+    motor: friction and tauEst noise; journal: a text file for the damping on/off journal.
     Ctrl-C (KeyboardInterrupt) closes the emulator and propagates; read the counters from the
     emulator given to on_ready.
     """
@@ -507,16 +639,20 @@ def run_emulator(
         gui=gui,
         cue_quiet_s=timing.cue_quiet_s,
         hand_hold_s=timing.hand_hold_s,
+        motor=motor,
     )
     try:
-        emulator = Go1Emulator(plant, host, port, faults, rng)
+        emulator = Go1Emulator(plant, host, port, faults, rng, journal=journal)
     except OSError:
         plant.close()
         raise
     try:
         if on_ready is not None:
             on_ready(emulator)
-        emulator.serve()
+        if realtime:
+            emulator.serve_realtime(hold_s=hold_s)
+        else:
+            emulator.serve()
     finally:
         emulator.close()
     return emulator.stats
