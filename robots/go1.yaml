@@ -17,6 +17,10 @@ limits:
   speed_radps: [30.1, 30.1, 20.06]       # rad/s
   kp_max: 200.0               # N·m/rad, largest joint Kp we ever send
   kd_max: 10.0                # N·m·s/rad, largest joint Kd we ever send
+  # No torque step when a joint leaves damping: its first command may ask for at most this
+  # torque (motor law on the measured state), rising linearly to torque_nm over soft_start_s.
+  first_torque_nm: 2.0        # N·m
+  soft_start_s: 0.5           # s
 
 network:
   # There is deliberately NO default robot address: give --robot-ip/--robot-port or a bench config.

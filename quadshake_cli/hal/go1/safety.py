@@ -54,7 +54,9 @@ class SafetyLimits:
     """Physical limits, per joint (hip, thigh, calf), identical for the four legs.
 
     joint_min_rad / joint_max_rad: SDK Safety limits, rad; torque_nm: N·m; speed_radps: rad/s;
-    kp_max: N·m/rad; kd_max: N·m·s/rad (the largest gains this backend ever sends).
+    kp_max: N·m/rad; kd_max: N·m·s/rad (the largest gains this backend ever sends);
+    first_torque_nm: N·m, the largest torque a joint may get in the first command after it was
+    enabled (from damping); soft_start_s: s over which that bound rises to torque_nm.
     """
 
     joint_min_rad: tuple[float, float, float] = (-1.047, -0.663, -2.721)
@@ -63,12 +65,15 @@ class SafetyLimits:
     speed_radps: tuple[float, float, float] = (30.1, 30.1, 20.06)
     kp_max: float = 200.0
     kd_max: float = 10.0
+    first_torque_nm: float = 2.0
+    soft_start_s: float = 0.5
 
     def __post_init__(self) -> None:
         for lo, hi in zip(self.joint_min_rad, self.joint_max_rad, strict=True):
             if not lo < hi:
                 raise ValueError(f"joint limits [{lo}, {hi}] rad are empty")
-        values = (*self.torque_nm, *self.speed_radps, self.kp_max, self.kd_max)
+        values = (*self.torque_nm, *self.speed_radps, self.kp_max, self.kd_max,
+                  self.first_torque_nm, self.soft_start_s)  # fmt: skip
         if not all(math.isfinite(v) and v >= 0 for v in values):
             raise ValueError("torque, speed and gain limits must be finite and ≥ 0")
 
@@ -79,7 +84,7 @@ class SafetyLimits:
         for key in ("joint_min_rad", "joint_max_rad", "torque_nm", "speed_radps"):
             if key in limits:
                 kw[key] = tuple(float(v) for v in limits[key])
-        for key in ("kp_max", "kd_max"):
+        for key in ("kp_max", "kd_max", "first_torque_nm", "soft_start_s"):
             if key in limits:
                 kw[key] = float(limits[key])
         return cls(**kw)
@@ -353,6 +358,13 @@ class Safety:
         self.fault: str | None = None
         self.position_armed = False
         self._damping = damping_cmd()
+        self.last_state: LowState | None = None
+        self.clock = clock
+        self._enabled_s: list[float | None] = [None] * N_JOINTS  # when each joint was enabled
+        ramp_s = max(1e-3, limits.soft_start_s)
+        self._soft_slope = tuple(
+            (limits.torque_nm[i % 3] - limits.first_torque_nm) / ramp_s for i in range(N_JOINTS)
+        )
 
     def arm_position_protect(self, armed: bool = True) -> None:
         """Check measured joints against their limits from the next state on (or stop)."""
@@ -374,6 +386,7 @@ class Safety:
     def on_state(self, state: LowState) -> str | None:
         """Account for one valid LowState; returns the fault reason if one (now) holds."""
         self.watchdog.feed()
+        self.last_state = state
         reason = self.tilt.check(state)
         if reason is None and self.position_armed and self.guards.position_margin_rad is not None:
             reason = position_protect(state, self.limits, self.guards.position_margin_rad)
@@ -395,7 +408,42 @@ class Safety:
         return self.fault
 
     def command(self, wanted: LowCmd) -> LowCmd:
-        """The command to send for the controller's ``wanted`` one: clamped, or damping."""
+        """The command to send for the controller's ``wanted`` one: clamped, soft-started, or
+        damping."""
         if self.check_link() is not None or not self.watchdog.fed:
+            self._enabled_s = [None] * N_JOINTS
             return self._damping
-        return clamp_low_cmd(wanted, self.limits)
+        return self._soft_start(clamp_low_cmd(wanted, self.limits))
+
+    def _soft_start(self, cmd: LowCmd) -> LowCmd:
+        """No torque step when a joint is enabled: for soft_start_s after a joint leaves damping
+        its torque (the motor law on the measured state) stays within first_torque_nm plus a
+        linear rise to its limit; the command's tau, Kp and Kd are scaled down together when
+        it would exceed that (typically only the first tick of a glide that does not ramp)."""
+        enabled, state = self._enabled_s, self.last_state
+        now = self.clock()
+        soft_s = self.limits.soft_start_s
+        motors = None
+        for i in range(N_JOINTS):
+            m = cmd.motors[i]
+            if m.mode != MODE_SERVO:
+                enabled[i] = None
+                continue
+            if enabled[i] is None:
+                enabled[i] = now
+            since = now - enabled[i]
+            if since >= soft_s or state is None:
+                continue
+            allowed = self.limits.first_torque_nm + self._soft_slope[i] * since
+            s = state.motors[i]
+            tau = m.tau
+            if m.kp != 0.0 and m.q != POS_STOP_F:
+                tau += m.kp * (m.q - s.q)
+            if m.kd != 0.0:
+                tau += m.kd * ((0.0 if m.dq == VEL_STOP_F else m.dq) - s.dq)
+            if abs(tau) > allowed:
+                k = allowed / abs(tau)
+                if motors is None:
+                    motors = list(cmd.motors)
+                motors[i] = MotorCmd(m.mode, m.q, m.dq, m.tau * k, m.kp * k, m.kd * k)
+        return cmd if motors is None else LowCmd(motors)

@@ -150,7 +150,8 @@ def test_silence_puts_every_motor_in_damping_within_the_watchdog() -> None:
         # 250 ms rather than the shipped 20 ms: a loaded CI machine stalls a thread for 50–250 ms
         # now and then, and a stall before the silence would (rightly) trip the watchdog first
         guards = GuardSettings(watchdog_s=0.25, position_margin_rad=None)
-        safety = Safety(SafetyLimits(), guards, time.perf_counter)
+        # no soft start: the hold is sent as asked from the first tick (test_safety.py tests it)
+        safety = Safety(SafetyLimits(soft_start_s=0.0), guards, time.perf_counter)
         loop = ControlLoop(link, safety, rate_hz=500)
         hold = LowCmd()
         hold.motors[7] = MotorCmd(0x0A, 1.25, 0.0, 0.0, 50.0, 2.0)

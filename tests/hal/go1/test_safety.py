@@ -203,7 +203,8 @@ def test_watchdog() -> None:
 
 def test_safety_supervisor_latches_and_damps() -> None:
     clock = FakeClock()
-    safety = Safety(LIMITS, GuardSettings(watchdog_s=0.02), clock)
+    no_soft_start = SafetyLimits(soft_start_s=0.0)  # the soft start is tested below
+    safety = Safety(no_soft_start, GuardSettings(watchdog_s=0.02), clock)
     wanted = LowCmd()
     wanted.motors[0] = MotorCmd(0x0A, 0.0, 0.0, 1.0, 20.0, 1.0)
     assert safety.command(wanted) == damping_cmd()  # no state yet: damping, but no fault
@@ -252,3 +253,52 @@ def test_power_guard_in_supervisor_and_trip_from_outside() -> None:
 def test_guard_settings_from_robot_settings() -> None:
     g = GuardSettings.from_mapping({"watchdog_s": 0.05, "tilt_limit_deg": 10.0, "rate_hz": 1000})
     assert g.watchdog_s == 0.05 and g.tilt_limit_deg == 10.0 and g.power_factor == 2.0
+
+
+def motor_law_nm(m: MotorCmd, s: MotorState) -> float:
+    """The torque (N·m) a motor applies for command m at measured state s (docs/specs §6)."""
+    tau = m.tau
+    if m.kp and m.q != POS_STOP_F:
+        tau += m.kp * (m.q - s.q)
+    if m.kd:
+        tau += m.kd * ((0.0 if m.dq == VEL_STOP_F else m.dq) - s.dq)
+    return tau
+
+
+def test_first_torque_after_enabling_each_joint_stays_within_the_bound() -> None:
+    """A lying robot (calves folded) asked to stand at once with full gains: without the soft
+    start the calves would get kp·Δq ≈ 100 N·m (clamped 35.55) in the first command."""
+    lying = (0.0, 1.2, -2.7) * 4
+    clock = FakeClock()
+    limits = SafetyLimits(first_torque_nm=2.0, soft_start_s=0.5)
+    safety = Safety(limits, GuardSettings(position_margin_rad=None), clock)
+    state = state_with(q=lying)
+    safety.on_state(state)
+    stand = LowCmd([MotorCmd(0x0A, q, 0.0, 0.0, 100.0, 2.0) for q in (0.0, 0.8, -1.6) * 4])
+    first = safety.command(stand)
+    torques = [motor_law_nm(first.motors[i], state.motors[i]) for i in range(12)]
+    assert max(abs(t) for t in torques) <= 2.0 + 1e-9
+    assert max(abs(t) for t in torques) > 1.9  # scaled to the bound, not zeroed
+    # the bound rises linearly: 0.25 s later half of the way to the calf's 35.55 N·m
+    clock.t = 0.25
+    safety.on_state(state)
+    half = safety.command(stand)
+    calf = abs(motor_law_nm(half.motors[2], state.motors[2]))
+    assert calf == pytest.approx(2.0 + 0.5 * (35.55 - 2.0), rel=1e-6)
+    clock.t = 0.51
+    safety.on_state(state)
+    assert safety.command(stand).motors[2] == clamp_low_cmd(stand, limits).motors[2]
+    # a joint that goes back to damping starts softly again when it is enabled once more
+    damped = LowCmd(list(stand.motors))
+    damped.motors[2] = MotorCmd(0x00)
+    safety.command(damped)
+    again = safety.command(stand)
+    assert abs(motor_law_nm(again.motors[2], state.motors[2])) <= 2.0 + 1e-9
+    assert again.motors[5] == clamp_low_cmd(stand, limits).motors[5]  # FL calf stayed enabled
+
+
+def test_first_torque_bound_comes_from_the_robot_settings() -> None:
+    from quadshake_cli.hal.go1.settings import load_go1_settings
+
+    limits = load_go1_settings(bench_config="").limits
+    assert limits.first_torque_nm == 2.0 and limits.soft_start_s == 0.5
