@@ -1,7 +1,14 @@
-"""`quadshake robot emulate` in a process of its own, on a free 127.0.0.1 port, for the CLI tests."""
+"""`quadshake robot emulate` in a process of its own, on a free 127.0.0.1 port, for the tests.
+
+Every test that talks UDP runs the emulator this way: it keeps its own 1 kHz clock in its own
+interpreter, so neither the test nor the client under test can stall it (and the reverse). What
+the emulator saw comes back through its final counters (stderr) and its damping journal
+(``--journal``: one JSON line per switch to or from damping, with time.monotonic()).
+"""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import socket
@@ -37,3 +44,17 @@ def stop_emulator(proc: subprocess.Popen) -> tuple[int, str]:
     proc.send_signal(signal.SIGINT)
     _, rest = proc.communicate(timeout=20)
     return proc.returncode, rest
+
+
+def counters(final: str) -> dict[str, int]:
+    """The emulator's final counters ("go1 emulator stopped: 5 commands, 0 rejected, ...")."""
+    line = next(x for x in final.splitlines() if "emulator stopped:" in x)
+    parts = line.split(": ", 1)[1].strip().split(", ")
+    return {p.split()[1]: int(p.split()[0]) for p in parts}
+
+
+def read_journal(path: Path) -> list[dict]:
+    """The damping journal: [{"t_mono_s", "damping", "received"}, ...] in order."""
+    if not Path(path).exists():
+        return []
+    return [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]

@@ -1,0 +1,147 @@
+"""The control process: the session process may stall or die, the robot is safe either way.
+
+Both processes of a real session run apart from the test: the emulator (`robot emulate`, its own
+1 kHz clock) and a stand-in session process (session_script.py) whose Go1Robot starts the control
+process. The test stalls (SIGSTOP) or kills (SIGKILL) the session process and judges what the
+emulator saw, through its damping journal: behaviour, not timing (latencies are bounded
+generously here; bench/bench_go1.py measures them).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from emulator_process import counters, read_journal, start_emulator, stop_emulator
+
+from quadshake_cli.hal.go1.control_process import ask_realtime
+
+HERE = Path(__file__).resolve().parent
+TINY = HERE.parents[1] / "data" / "tiny.yaml"
+
+
+def emulator(tmp_path: Path) -> tuple[subprocess.Popen, int, Path]:
+    journal = tmp_path / "journal.jsonl"
+    proc, port, status = start_emulator(
+        "--subject-seed", "1", "--protocol", str(TINY), "--shake-s", "1.0",
+        "--journal", str(journal),
+    )  # fmt: skip
+    assert "own 1 kHz clock" in status, status
+    return proc, port, journal
+
+
+def session(port: int, *args: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, str(HERE / "session_script.py"), str(port), *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def wait_line(proc: subprocess.Popen, prefix: str, timeout_s: float = 60.0) -> str:
+    """Read the session's stdout until a line starting with prefix (the lines read before are
+    dropped); fails when the session ends or the time is up."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        if not line:
+            pytest.fail(f"session ended before {prefix!r}: {proc.stderr.read()[-2000:]}")
+        if line.startswith(prefix):
+            return line.strip()
+    pytest.fail(f"no {prefix!r} within {timeout_s} s")
+
+
+def gone(pid: int, timeout_s: float) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        try:  # a zombie of ours? (the control process's parent is the killed session)
+            with open(f"/proc/{pid}/stat") as fh:
+                if fh.read().split()[2] == "Z":
+                    return True
+        except OSError:
+            return True
+        time.sleep(0.02)
+    return False
+
+
+@pytest.mark.slow
+def test_session_killed_mid_handshake_the_control_process_damps_and_exits(tmp_path) -> None:
+    emu, port, journal = emulator(tmp_path)
+    try:
+        s = session(port)
+        control_pid = int(wait_line(s, "pid").split()[1])
+        wait_line(s, "state shaking")
+        killed_s = time.monotonic()
+        s.send_signal(signal.SIGKILL)
+        s.wait(10)
+        assert gone(control_pid, 10.0), "the control process outlived its session by 10 s"
+        time.sleep(0.3)
+    finally:
+        code, final = stop_emulator(emu)
+    entries = read_journal(journal)
+    assert entries and entries[-1]["damping"] is True  # the last commands were damping
+    before = [e for e in entries if e["t_mono_s"] < killed_s]
+    assert before and before[-1]["damping"] is False  # the robot was active when killed
+    damped = [e for e in entries if e["t_mono_s"] >= killed_s and e["damping"]]
+    latency_s = damped[0]["t_mono_s"] - killed_s
+    # generous on a loaded machine; bench/bench_go1.py measures it (a few ms when idle)
+    assert latency_s < 1.0
+    counts = counters(final)
+    assert counts["rejected"] == 0 and counts["beyond"] == 0
+
+
+@pytest.mark.slow
+def test_a_stalled_session_process_does_not_reach_the_robot(tmp_path) -> None:
+    """SIGSTOP for 1 s while shaking: the control process keeps the handshake going, no damping,
+    the handshake completes with its full shaking time."""
+    emu, port, journal = emulator(tmp_path)
+    try:
+        s = session(port, "--handshakes", "2")
+        wait_line(s, "state shaking")
+        s.send_signal(signal.SIGSTOP)
+        time.sleep(1.0)
+        s.send_signal(signal.SIGCONT)
+        first = wait_line(s, "done")
+        second = wait_line(s, "done")
+        assert s.wait(30) == 0
+    finally:
+        code, final = stop_emulator(emu)
+    for line in (first, second):
+        _, shaking_s, fault = line.split(maxsplit=2)
+        assert float(shaking_s) == pytest.approx(1.0, abs=0.002) and fault == "None"
+    entries = read_journal(journal)
+    # active once (after the start), damping only at the end (close): never in between
+    assert [e["damping"] for e in entries] == [True, False, True]
+    assert counters(final)["beyond"] == 0
+
+
+def test_realtime_report_is_one_line_and_never_raises() -> None:
+    import gc
+
+    was = gc.isenabled()
+    try:
+        line = ask_realtime(enabled=True)
+        assert "\n" not in line and line.startswith("control process: ")
+        assert "SCHED_FIFO" in line and "gc frozen" in line
+        assert not gc.isenabled()
+        assert "not asked" in ask_realtime(enabled=False)
+    finally:
+        gc.unfreeze()
+        if was:
+            gc.enable()
+        # a test run with privileges must not keep SCHED_FIFO for the rest of the suite
+        with contextlib.suppress(OSError):
+            os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+        if hasattr(os, "sched_setaffinity"):
+            os.sched_setaffinity(0, range(os.cpu_count() or 1))
