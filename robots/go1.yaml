@@ -46,6 +46,18 @@ network:
   position_margin_rad: 0.087  # rad (5°, the SDK's default); null disables the guard
   overheat_c: 90              # °C, a motor this hot (or reporting mode 0x08) damps the legs
 
+bench_bounds:
+  # What a bench config (QUADSHAKE_GO1_CONFIG / --bench-config) may set in network:, [min, max].
+  # Its limits: may only tighten the ones above (they are the robot's physical limits).
+  watchdog_s: [0.002, 1.0]            # s; 1 s is for a loaded laptop against the emulator
+  tilt_limit_deg: [1.0, 30.0]         # deg
+  power_factor: [1.0, 10.0]           # × 100 W (null disables the guard)
+  position_margin_rad: [0.0, 0.35]    # rad (null disables the guard)
+  overheat_c: [40, 90]                # °C
+  rate_hz: [500, 1000]                # Hz, exactly one of the two
+  first_torque_nm: [0.0, 5.0]         # N·m
+  soft_start_s: [0.0, 2.0]            # s
+
 poses:
   # The sitting pose is designed by inverse kinematics on a chosen base pose (hal/sim/posture.py), after the
   # pose that a probe of PyBullet's A1 found stable (docs/specs/pybullet-notes.md, "sit30"): the rump rests

@@ -13,3 +13,5 @@ class ExitCode(IntEnum):
     BACKEND_UNAVAILABLE = 4  # the chosen robot backend cannot be used (no address, no link)
     SESSION_EXISTS = 5  # refusing to overwrite a subject's records
     INTERRUPTED = 130  # Ctrl-C or the operator's `q`: the robot relaxed, the session was saved
+    HANGUP = 129  # SIGHUP (128 + 1), handled exactly like Ctrl-C: robot damped, session saved
+    TERMINATED = 143  # SIGTERM (128 + 15), handled exactly like Ctrl-C: robot damped, session saved

@@ -1,15 +1,38 @@
 """The console script: run the Typer app and map every outcome to a named exit status.
 
 Expected errors become one line on stderr (no traceback unless --debug); Ctrl-C exits 130.
-The commands below handle none of this themselves.
+SIGTERM and SIGHUP take the Ctrl-C path (the robot is damped, the session saved as interrupted)
+and exit 143 / 129. The commands below handle none of this themselves.
 """
 
 from __future__ import annotations
 
+import signal
 import sys
 
 from quadshake_cli.cli.environment import Environment
 from quadshake_cli.cli.exit_codes import ExitCode
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP arrived: raised where the program is, handled exactly like Ctrl-C."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def _on_termination(signum: int, _frame) -> None:
+    # once: a second signal must not interrupt the damping and saving the first one started
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, signal.SIG_IGN)
+    raise Terminated(signum)
+
+
+def install_signal_handlers() -> None:
+    """SIGTERM and SIGHUP raise Terminated (a KeyboardInterrupt) in the main thread."""
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _on_termination)
 
 
 def classify(exc: BaseException) -> tuple[ExitCode, str]:
@@ -70,7 +93,11 @@ def run(argv: list[str], env: Environment) -> int:
         result = app(args=argv, prog_name="quadshake", obj=env, standalone_mode=False)
     except exits as exc:
         return int(exc.exit_code)
-    except aborts:
+    except aborts as exc:
+        terminated = _termination(exc)
+        if terminated is not None:
+            print(f"quadshake: interrupted ({terminated.args[0]})", file=err)
+            return ExitCode.TERMINATED if terminated.signum == signal.SIGTERM else ExitCode.HANGUP
         print("quadshake: interrupted", file=err)
         return ExitCode.INTERRUPTED
     except click_exc.UsageError as exc:  # one line, like every other expected error
@@ -84,12 +111,26 @@ def run(argv: list[str], env: Environment) -> int:
         if env.debug:
             raise
         code, message = classify(exc)
+        terminated = _termination(exc)
+        if terminated is not None:  # SIGTERM/SIGHUP: the Ctrl-C path, the signal's own status
+            message = f"{message} ({terminated.args[0]})"
+            code = ExitCode.TERMINATED if terminated.signum == signal.SIGTERM else ExitCode.HANGUP
         print(f"quadshake: {message}", file=err)
         return code
     return int(result) if isinstance(result, int) else ExitCode.OK
 
 
+def _termination(exc: BaseException) -> Terminated | None:
+    """The Terminated behind exc (the session runner re-raises Ctrl-C as InterruptedSession)."""
+    while exc is not None:
+        if isinstance(exc, Terminated):
+            return exc
+        exc = exc.__context__ or exc.__cause__
+    return None
+
+
 def main() -> None:
+    install_signal_handlers()
     argv = sys.argv[1:]
     env = Environment(debug="--debug" in argv)
     sys.exit(run(argv, env))

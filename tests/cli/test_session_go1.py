@@ -161,3 +161,65 @@ def test_silence_damps_within_the_watchdog_and_saves_interrupted(
     assert summary["status"] == "interrupted"
     reason = [e["reason"] for e in events if e["type"] == "interrupted"]
     assert len(reason) == 1 and "no valid LowState" in reason[0] and "damped" in reason[0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("sig", "status"), [("SIGTERM", 143), ("SIGHUP", 129)])
+def test_sigterm_and_sighup_take_the_ctrl_c_path(tmp_path, sig: str, status: int) -> None:
+    """A go1 session sent SIGTERM / SIGHUP mid-study: damping reaches the robot, the session
+    is saved as interrupted (resumable), and the exit status is 128 + the signal's number."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from emulator_process import read_journal
+
+    journal = tmp_path / "journal.jsonl"
+    bench = tmp_path / "bench.yaml"
+    bench.write_text("network:\n  watchdog_s: 1.0  # s, a loaded machine stalls processes\n")
+    proc, port, _ = start_emulator(
+        "--lockstep", "--subject-seed", "1", "--protocol", str(TINY), "--journal", str(journal)
+    )
+    sessions = tmp_path / "sessions"
+    try:
+        run = subprocess.Popen(
+            [
+                sys.executable, "-m", "quadshake_cli", "session", "start", "--subject", "g1",
+                "--backend", "go1", "--robot-ip", "127.0.0.1", "--robot-port", str(port),
+                "--virtual-subject", "1", "--no-input", "--protocol", str(TINY),
+                "--sessions-dir", str(sessions), "--seed", "1855795074",
+            ],
+            cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+            env={**os.environ, "PYTHONPATH": str(ROOT), BENCH_CONFIG_ENV: str(bench)},
+        )  # fmt: skip
+        events_file = sessions / "g1" / "events.jsonl"
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and run.poll() is None:
+            if events_file.exists() and '"performed"' in events_file.read_text():
+                break
+            time.sleep(0.05)
+        assert run.poll() is None, run.stderr.read()
+        sent_s = time.monotonic()
+        run.send_signal(getattr(signal, sig))
+        _, err = run.communicate(timeout=60)
+    finally:
+        stop_emulator(proc)
+    assert run.returncode == status, err
+    assert err.strip().splitlines()[-1].endswith(f"({sig})")
+    summary, events = records(sessions)
+    assert summary["status"] == "interrupted"
+    assert [e["type"] for e in events].count("interrupted") == 1
+    switches = read_journal(journal)
+    assert switches[-1]["damping"] is True and switches[-1]["t_mono_s"] >= sent_s
+    assert any(not e["damping"] for e in switches if e["t_mono_s"] < sent_s)  # was active
+
+
+def test_the_cli_refuses_a_bad_bench_config_with_exit_3(cli, tmp_path, monkeypatch) -> None:
+    path = tmp_path / "bench.yaml"
+    path.write_text("network:\n  watchdog_s: fast\n")
+    monkeypatch.setenv(BENCH_CONFIG_ENV, str(path))
+    r = cli("robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", "9", "--seconds", "0.1")
+    assert r.code == 3, r.err
+    assert r.err.strip().count("\n") == 0 and "network.watchdog_s" in r.err

@@ -81,11 +81,61 @@ class Glide:
         return LowCmd(joint_pd_cmd(target, self.kp * gain, self.kd * gain) + list(_RESERVED))
 
 
+FROZEN_TICKS = 20  # new states with an unchanged tick before each counts as one step
+
+
+class RobotSteps:
+    """Control steps of robot time between the states a behaviour sees, from LowState.tick.
+
+    The tick is the robot's millisecond counter (u32, wraps; docs/specs/go1-lowlevel-udp.md).
+    Called once per loop tick with the newest state: 0 when it is the state already seen (or its
+    tick has not advanced a whole period_s), else the periods elapsed (a fraction is carried to
+    the next state). A tick that jumps back or by more than max_gap_s counts as one step and as a
+    gap (``gaps``): a tick this side cannot use must not make the handshake leap. New states
+    whose tick stays frozen for more than FROZEN_TICKS count one step each (arrival time).
+    """
+
+    def __init__(self, period_s: float, max_gap_s: float = 0.1) -> None:
+        self.period_ms = period_s * 1000.0
+        self.max_gap_ms = max_gap_s * 1000.0
+        self.gaps = 0
+        self._last: LowState | None = None
+        self._tick: int | None = None
+        self._carry_ms = 0.0
+        self._frozen = 0
+
+    def __call__(self, state: LowState) -> int:
+        if state is self._last:
+            return 0
+        self._last = state
+        if self._tick is None:
+            self._tick = state.tick
+            return 1
+        d = (state.tick - self._tick) & 0xFFFFFFFF
+        self._tick = state.tick
+        if d == 0:  # a second state within one ms, or a robot whose tick does not count
+            self._frozen += 1
+            return 1 if self._frozen > FROZEN_TICKS else 0
+        self._frozen = 0
+        if d > self.max_gap_ms:
+            self.gaps += 1
+            self._carry_ms = 0.0
+            return 1
+        self._carry_ms += d
+        n = int(self._carry_ms // self.period_ms)
+        self._carry_ms -= n * self.period_ms
+        return n
+
+
 class PawBehaviour:
     """The FR leg under the shared core; the other legs hold ``support`` (rad) by joint PD.
 
     machine: the handshake state machine (None: just hold the paw at p_nom with waiting stiffness
     for ``hold_s`` seconds); buffer: where each step is recorded; timeout_s: waiting limit.
+
+    Time is the robot's (``RobotSteps`` on LowState.tick): the state machine advances, and the
+    recording gets a row, once per control period of *robot* time; a tick of the loop without a
+    new state repeats the last command (the Cartesian PD is never recomputed on a stale state).
     """
 
     def __init__(
@@ -117,6 +167,8 @@ class PawBehaviour:
         self.kp, self.kd = kp, kd
         self._last_tau = (0.0, 0.0, 0.0)
         self._hold_cmd: LowCmd | None = None
+        self._cmd: LowCmd | None = None
+        self.robot_steps = RobotSteps(controller.dt_s)
 
     def _between(self, q: tuple[float, float, float]) -> LowCmd:
         """Once the handshake is done, until the next behaviour: hold the FR joints where they
@@ -133,6 +185,10 @@ class PawBehaviour:
         return self._hold_cmd
 
     def __call__(self, state: LowState, t_s: float) -> LowCmd:
+        n = self.robot_steps(state)
+        if n == 0 and self._cmd is not None:
+            return self._cmd  # no new state: the same command, nothing advances
+        n = max(1, n)
         m = state.motors
         q = (m[0].q, m[1].q, m[2].q)
         dq = (m[0].dq, m[1].dq, m[2].dq)
@@ -154,39 +210,44 @@ class PawBehaviour:
                 *self.support,
             ]
         )
+        self._cmd = cmd
         if self.done.is_set():
             return cmd
         self._last_tau = (t0, t1, t2)
-        self.steps += 1
         if sm is None:
+            self.steps += n
             if self.steps >= self.hold_steps:
                 self.done.set()
             return cmd
         pitch = state.imu.rpy[1]
         tau_est = (m[0].tau_est, m[1].tau_est, m[2].tau_est)
-        if self.buffer is not None:
-            axis = pitch if self._axis_pitch is None else self._axis_pitch
-            self.buffer.append(
-                (self.steps - 1) * self.controller.dt_s,
-                _STATE_INDEX.get(name, 0),
-                p_d,
-                out.p,
-                out.v,
-                q,
-                dq,
-                tau_est,
-                height_on_axis(p_d, self.p_nom, axis),
-                height_on_axis(out.p, self.p_nom, axis),
-                pitch,
-            )
-        new = sm.advance(tau_est, pitch)
-        if new != name:
-            if new == SHAKING:
-                self._axis_pitch = sm.pitch_rad
-            self.events.put(new)
-            if new == DONE:
+        axis = pitch if self._axis_pitch is None else self._axis_pitch
+        for _ in range(n):  # one row and one step of the state machine per robot step
+            self.steps += 1
+            if self.buffer is not None:
+                self.buffer.append(
+                    (self.steps - 1) * self.controller.dt_s,
+                    _STATE_INDEX.get(name, 0),
+                    p_d,
+                    out.p,
+                    out.v,
+                    q,
+                    dq,
+                    tau_est,
+                    height_on_axis(p_d, self.p_nom, axis),
+                    height_on_axis(out.p, self.p_nom, axis),
+                    pitch,
+                )
+            new = sm.advance(tau_est, pitch)
+            if new != name:
+                if new == SHAKING:
+                    self._axis_pitch = sm.pitch_rad
+                self.events.put(new)
+                if new == DONE:
+                    self.done.set()
+                break  # the next state's target comes with the next robot step
+            if name == WAITING and self.steps >= self.timeout_steps:
+                self.timed_out = True
                 self.done.set()
-        elif name == WAITING and self.steps >= self.timeout_steps:
-            self.timed_out = True
-            self.done.set()
+                break
         return cmd

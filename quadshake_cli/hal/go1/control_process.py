@@ -2,8 +2,10 @@
 
 The session process (screen, learner, garbage collector) may stall for a second or die: the loop
 that reads LowState, runs the safety layer and the handshake core, and sends LowCmd does not live
-there. ``ControlProcess`` (session side) starts ``control_main`` in a fresh interpreter (spawn)
-and talks to it through a duplex ``multiprocessing`` pipe, small messages only:
+there. ``ControlProcess`` (session side) starts ``python -m quadshake_cli.hal.go1.control_process``
+(a fresh interpreter that imports nothing of the session's ``__main__``) and talks to it through
+a socket pair wrapped as a ``multiprocessing`` Connection; the first message is the ControlConfig,
+then small messages only:
 
 session → control  ``("run", id, spec)`` a behaviour (GlideSpec, PawHoldSpec, HandshakeSpec);
                    ``("arm_position", bool)``; ``("tilt_reference", (roll, pitch) | None)``;
@@ -32,6 +34,7 @@ import gc
 import os
 import queue
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -46,6 +49,7 @@ from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
 FIFO_PRIORITY = 50  # SCHED_FIFO priority asked for (1–99); below the kernel's IRQ threads
 STATUS_PERIOD_S = 0.05  # s between status messages to the session process
 PARENT_CHECK_PERIOD_S = 0.01  # s between checks that the session process is still our parent
+SWITCH_INTERVAL_S = 0.0002  # s, the interpreter's thread switch interval in the control process
 CLOSE_DAMPING_S = 0.02  # s of damping sent after the session asked to close
 
 
@@ -270,13 +274,24 @@ class _Supervisor:
         self.next_parent_s = 0.0
         self.ending_at: float | None = None
 
-    def status(self) -> Status:
+    def status(self, full: bool = False) -> Status:
+        """The status; full: with the loop's timing percentiles (a few ms of numpy)."""
         loop = self.loop
+        st = loop.stats
+        timing = (
+            st.summary(loop.period_s)
+            if full
+            else {
+                "ticks": float(st.ticks),
+                "missed": float(st.missed),
+                "no_reply": float(st.no_reply),
+            }
+        )
         return Status(
             loop.safety.fault,
             loop.link.last_state,
             LinkStats(**vars(loop.link.stats)),
-            loop.stats.summary(loop.period_s),
+            timing,
             time.monotonic(),
         )
 
@@ -298,6 +313,8 @@ class _Supervisor:
                 loop.safety.tilt.set_reference(*msg[1])
         elif kind == "trip":
             loop.safety.trip(str(msg[1]))
+        elif kind == "timing":
+            self.channel.put(lambda: ("timing", msg[1], self.status(full=True).timing))
         elif kind == "close":
             loop.set_behaviour(None)
             self.end("closed", CLOSE_DAMPING_S)
@@ -390,12 +407,14 @@ def control_main(conn, config: ControlConfig) -> None:
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, on_signal)
     line = ask_realtime(config.realtime, config.cpu)
+    # the loop thread gets the interpreter back within 0.2 ms when a helper thread holds it
+    sys.setswitchinterval(SWITCH_INTERVAL_S)
     channel.put(("ready", line, link.local_address))
     try:
         loop.run(between=supervisor)
     finally:
         link.close()
-        channel.put(("status", supervisor.status()))
+        channel.put(("status", supervisor.status(full=True)))
         channel.flush()
 
 
@@ -432,16 +451,26 @@ class ControlProcess:
     # -- lifecycle
     def start(self, timeout_s: float = 30.0) -> None:
         """Start the process and wait (at most timeout_s) until its socket is bound."""
-        import multiprocessing
+        import socket
+        import subprocess
+        import sys
+        from multiprocessing.connection import Connection
+        from pathlib import Path
 
-        ctx = multiprocessing.get_context("spawn")
-        ours, theirs = ctx.Pipe(duplex=True)
-        self._proc = ctx.Process(
-            target=control_main, args=(theirs, self.config), name="go1-control", daemon=True
-        )
-        self._proc.start()
-        theirs.close()
-        self._conn = ours
+        ours, theirs = socket.socketpair()
+        package_root = str(Path(__file__).resolve().parents[3])
+        path = os.pathsep.join(p for p in (package_root, os.environ.get("PYTHONPATH")) if p)
+        try:
+            self._proc = subprocess.Popen(
+                [sys.executable, "-m", __name__, str(theirs.fileno())],
+                pass_fds=(theirs.fileno(),),
+                stdin=subprocess.DEVNULL,
+                env={**os.environ, "PYTHONPATH": path},
+            )
+        finally:
+            theirs.close()
+        self._conn = Connection(ours.detach())
+        self.send("config", self.config)
         threading.Thread(target=self._receive, name="go1-session-rx", daemon=True).start()
         deadline = time.monotonic() + timeout_s
         while not self._ready.wait(0.01):
@@ -455,7 +484,7 @@ class ControlProcess:
 
     @property
     def alive(self) -> bool:
-        return self._proc is not None and self._proc.is_alive() and not self._ended.is_set()
+        return self._proc is not None and self._proc.poll() is None and not self._ended.is_set()
 
     def _receive(self) -> None:
         conn = self._conn
@@ -475,6 +504,9 @@ class ControlProcess:
                     self._event(msg[1]).set()
                 elif kind == "error":
                     self.error = msg[1]
+                elif kind == "timing":
+                    self._results[msg[1]] = msg[2]
+                    self._event(msg[1]).set()
         except (EOFError, OSError, TypeError):
             pass
         finally:
@@ -490,7 +522,7 @@ class ControlProcess:
 
     def send(self, *msg) -> None:
         """Send one message; ControlProcessGone when the process is not there."""
-        if self._conn is None or self._ended.is_set():
+        if self._conn is None or (self._ended.is_set() and msg[0] != "config"):
             raise ControlProcessGone("the control process has ended")
         try:
             with self._lock:
@@ -523,6 +555,19 @@ class ControlProcess:
             except queue.Empty:
                 return out
 
+    def timing(self, timeout_s: float = 2.0) -> dict[str, float]:
+        """The loop's timing summary (LoopStats.summary), asked of the control process; the
+        last reported one when it does not answer within timeout_s (or has ended)."""
+        with self._lock:
+            self._next_id += 1
+            ident = self._next_id
+        done = self._event(ident)
+        with contextlib.suppress(ControlProcessGone):
+            self.send("timing", ident)
+            if done.wait(timeout_s):
+                return dict(self._results.pop(ident))
+        return {} if self.status is None else dict(self.status.timing)
+
     @property
     def fault(self) -> str | None:
         return None if self.status is None else self.status.fault
@@ -550,11 +595,40 @@ class ControlProcess:
             return
         with contextlib.suppress(ControlProcessGone):
             self.send("close")
-        proc.join(timeout_s + self.config.exit_damping_s)
-        if proc.is_alive():  # pragma: no cover - a hung process: SIGTERM damps it too
+        import subprocess
+
+        try:
+            proc.wait(timeout_s + self.config.exit_damping_s)
+        except subprocess.TimeoutExpired:  # pragma: no cover - hung: SIGTERM damps it too
             proc.terminate()
-            proc.join(1.0)
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                proc.wait(1.0)
         if self._conn is not None:
             self._conn.close()
         self._ended.wait(1.0)
         self._proc = None
+
+
+def _main(argv: list[str]) -> int:
+    """``python -m quadshake_cli.hal.go1.control_process FD``: FD is this end of the socket pair;
+    the first message on it is the ControlConfig."""
+    from multiprocessing.connection import Connection
+
+    conn = Connection(int(argv[1]))
+    try:
+        kind, config = conn.recv()
+    except (EOFError, OSError, ValueError):
+        return 1
+    if kind != "config" or not isinstance(config, ControlConfig):
+        return 1
+    control_main(conn, config)
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+
+    # run the package's module, not this __main__ copy: the pickled specs name its classes
+    from quadshake_cli.hal.go1 import control_process
+
+    sys.exit(control_process._main(sys.argv))

@@ -50,6 +50,8 @@ from quadshake_cli.hal.go1.wire import (
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8007
 MOTOR_TORQUE_NM: tuple[float, ...] = (23.7, 23.7, 35.55) * 4
+# reflected rotor inertia I·N² per joint (hip, thigh, calf), kg·m²: docs/specs/go1-model.md §4
+ROTOR_INERTIA_KGM2: tuple[float, float, float] = (0.0045, 0.0045, 0.0101)
 DAMPING_KD = (
     1.0  # N·m·s/rad, the emulator's passive damping in mode 0x00 (not documented by Unitree)
 )
@@ -201,6 +203,7 @@ class Go1Emulator:
         self.plant = plant
         self.journal = journal  # a text file: one JSON line per damping on/off change
         self._damping: bool | None = None
+        self._driven = False  # a first command other than damping arrived
         self.faults = faults or Faults()
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.limits = limits or SafetyLimits()
@@ -268,8 +271,12 @@ class Go1Emulator:
         cmd = self.accept(data)
         if cmd is None:
             return
-        with self._lock:
-            state = self.plant.apply(cmd)
+        if not self._driven and self._damping:
+            state = self.last_state or self.plant.apply(cmd)  # frozen until first driven
+        else:
+            self._driven = True
+            with self._lock:
+                state = self.plant.apply(cmd)
         self.stats.applied += 1
         self.last_cmd, self.last_state = cmd, state
         self.answer(state, source, now_s)
@@ -344,7 +351,9 @@ class Go1Emulator:
         Each period the newest valid LowCmd that arrived is applied and answered (one LowState
         per command, through the fault injection); without a new one the last command is kept
         for hold_s (s), then the motors go passive (damping): a dead client is visible, the
-        robot sags. A period the emulator itself overran is skipped, not replayed.
+        robot sags. A period the emulator itself overran is skipped, not replayed. Until the
+        first command that is not damping the robot stands still at its spawn pose, answering
+        (physics starts with the first client that drives it; a real Go1 would lie on the floor).
         """
         import time
 
@@ -372,6 +381,14 @@ class Go1Emulator:
                     newest = (cmd, source)
             if newest is not None:
                 last_cmd, last_cmd_s = newest[0], now
+                self._driven = self._driven or not self._damping
+            if not self._driven:  # no client has driven the motors yet: frozen at the spawn pose
+                if newest is not None:
+                    state = self.last_state or self.plant.apply(passive)
+                    self.last_state = state
+                    self.stats.applied += 1
+                    self.answer(state, newest[1], time.perf_counter())
+                continue
             applied = last_cmd if now - last_cmd_s <= hold_s else passive
             with self._lock:
                 state = self.plant.apply(applied)
@@ -425,7 +442,9 @@ class PyBulletPlant:
     would grasp before the next wait's detector has measured its nominal torques on a free paw).
     rng: the hand's randomness. gui: PyBullet's viewer. battery_soc: %, reported in every state.
     motor: what the motors add between the commanded torque and the joint (MotorModel: friction
-    opposing the motion, noise on the reported tauEst).
+    opposing the motion, noise on the reported tauEst). rotor_inertia_kgm2: the motors' reflected
+    rotor inertia added to the links (None: the URDF's links only; its rotors are fixed bodies
+    that do not spin, so without this the legs are 3–6× lighter about their joints than a Go1's).
     """
 
     def __init__(
@@ -441,6 +460,7 @@ class PyBulletPlant:
         battery_soc: int = 90,
         prepare_hold_s: float | None = None,
         motor: MotorModel | None = None,
+        rotor_inertia_kgm2: Sequence[float] | None = ROTOR_INERTIA_KGM2,
     ) -> None:
         from quadshake_cli.hal.sim.posture import PoseSettings, design, stand_up
         from quadshake_cli.hal.sim.world import SimWorld, robots_dir
@@ -449,6 +469,8 @@ class PyBulletPlant:
         self.dt_s = dt_s
         self.pose_settings = poses or PoseSettings.from_yaml(robots_dir() / "go1.yaml")
         self.poses = design(self.pose_settings)
+        if rotor_inertia_kgm2 is not None:
+            self._add_rotor_inertia(rotor_inertia_kgm2)
         stand_up(self.world, self.poses, self.pose_settings)
         self.hand_params = hand
         self.rng = rng if rng is not None else np.random.default_rng(0)
@@ -474,6 +496,20 @@ class PyBulletPlant:
         self._lin_prev = (0.0, 0.0, 0.0)
         calf = self.world.calf_link["FR"]
         self._calf = calf
+
+    def _add_rotor_inertia(self, per_joint_kgm2: Sequence[float]) -> None:
+        """Add each motor's reflected rotor inertia (kg·m², hip/thigh/calf) to the link it
+        drives, about the joint's axis (an approximation: PyBullet has no joint armature; the
+        inertia is added to the link's principal moment along the joint axis)."""
+        w = self.world
+        pb, cid = w.pb, w.cid
+        for i, joint in enumerate(w.joints):
+            info = pb.getDynamicsInfo(w.robot, joint, physicsClientId=cid)
+            inertia = list(info[2])
+            axis = pb.getJointInfo(w.robot, joint, physicsClientId=cid)[13]
+            k = max(range(3), key=lambda j: abs(axis[j]))
+            inertia[k] += float(per_joint_kgm2[i % 3])
+            pb.changeDynamics(w.robot, joint, localInertiaDiagonal=inertia, physicsClientId=cid)
 
     def _fr_foot(self) -> tuple[float, float, float]:
         pb, w = self.world.pb, self.world

@@ -135,7 +135,7 @@ class ControlLoop:
         safety: Safety,
         rate_hz: float = 1000.0,
         clock: Callable[[], float] = time.perf_counter,
-        reply_wait: float = 0.5,
+        reply_wait: float = 0.9,
         stats_capacity: int = 60_000,
     ) -> None:
         if float(rate_hz) not in RATES_HZ:

@@ -34,7 +34,7 @@ from quadshake_cli.handshake.params import Handshake
 from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
 from quadshake_cli.handshake.state_machine import WAITING
 
-STAND_RAMP_S = 0.5  # s over which the first glide's Kp/Kd rise from 0 (no torque step)
+STAND_RAMP_S = 0.0  # s of Kp/Kd ramp before the first glide (0: the soft start of Safety suffices)
 
 
 class Go1Robot:
@@ -322,9 +322,8 @@ class Go1Robot:
         return self._realtime
 
     def timing(self) -> dict[str, float]:
-        """The loop's timing as last reported (see ControlLoop / LoopStats.summary)."""
-        status = None if self.control is None else self.control.status
-        return {} if status is None else dict(status.timing)
+        """The loop's timing so far (LoopStats.summary), from the control process."""
+        return {} if self.control is None else self.control.timing()
 
 
 def _floats(values) -> tuple[float, ...] | None:

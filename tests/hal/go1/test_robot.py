@@ -3,91 +3,113 @@ jitter, silence, and the refusals when there is no robot address or no robot."""
 
 from __future__ import annotations
 
-import time
+from contextlib import contextmanager
+from pathlib import Path
 
 import numpy as np
 import pytest
+from emulator_process import counters, read_journal, start_emulator, stop_emulator
 
-from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator, PyBulletPlant
 from quadshake_cli.hal.go1.robot import Go1Robot
-from quadshake_cli.hal.go1.safety import GuardSettings, damping_cmd
+from quadshake_cli.hal.go1.safety import GuardSettings
 from quadshake_cli.hal.robot import BackendUnavailable, Robot, RobotFault
-from quadshake_cli.hal.sim.hand import HandParams
 from quadshake_cli.hal.sim.posture import PoseSettings
 from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.study.protocol import load_protocol
 
 # shorter transitions than robots/go1.yaml so the tests stay fast (same poses)
 FAST = PoseSettings(stand_settle_s=0.2, sit_s=1.2, paw_s=0.6, paw_hold_s=0.5)
 SHAKE = Handshake(amplitude_cm=5.0, frequency_hz=2.0, stiffness=115.0, duration_s=1.0)
+TINY = Path(__file__).resolve().parents[2] / "data" / "tiny.yaml"
+PROTOCOL = load_protocol(TINY)
 
 
-def emulator(faults: Faults | None = None, hand: bool = True) -> Go1Emulator:
-    plant = PyBulletPlant(
-        hand=HandParams() if hand else None,
-        rng=np.random.default_rng(7),
-        cue_quiet_s=3.0,  # > paw hold + the detector's 2 s of settling and nominal window
-        hand_hold_s=1.2,
-    )
-    return Go1Emulator(plant, "127.0.0.1", 0, faults, np.random.default_rng(8)).start()
+@contextmanager
+def emulator(*faults: str, hand: bool = True, journal: Path | None = None):
+    """`robot emulate` in its own process; yields (port, final): final is filled with the
+    emulator's counters once it stopped.
+
+    Lock-step (one physics step per command): these tests judge the handshake's motion, which
+    must not depend on whether a loaded machine lets the emulator keep its own 1 kHz clock
+    (test_control_process.py runs it on its clock, where a dead client must be visible)."""
+    args = ["--lockstep", "--protocol", str(TINY), "--shake-s", "1.0", *faults]
+    if hand:
+        args += ["--subject-seed", "1"]
+    if journal is not None:
+        args += ["--journal", str(journal)]
+    proc, port, status = start_emulator(*args)
+    final: dict[str, int] = {}
+    try:
+        assert "go1 emulator on 127.0.0.1" in status, status
+        yield port, final
+    finally:
+        _, rest = stop_emulator(proc)
+        final.update(counters(rest))
 
 
-# The emulator runs in this process (sharing its GIL) on a 2-core machine that other test suites
-# load too: a 20 ms watchdog trips on scheduling stalls here, and CI saw stalls over 100 ms. Its
-# window is tested in test_emulator.py and on a fake clock in test_safety.py; these tests are about
-# whole handshakes.
+# The emulator and the control process run apart from this test; the 1 s watchdog only keeps a
+# loaded machine's scheduling stalls of the *control process* from tripping it (the watchdog's
+# window is tested in test_emulator.py and on a fake clock in test_safety.py).
 GUARDS = GuardSettings(watchdog_s=1.0)
 
 
 def robot(port: int) -> Go1Robot:
     return Go1Robot(
-        "127.0.0.1", port, local_host="127.0.0.1", poses=FAST, stand_s=0.3, guards=GUARDS
-    )
+        "127.0.0.1", port, local_host="127.0.0.1", poses=FAST, stand_s=1.5, guards=GUARDS,
+        grasp=PROTOCOL.grasp, return_s=PROTOCOL.return_s, connect_timeout_s=5.0,
+    )  # fmt: skip
 
 
 @pytest.mark.slow
 def test_whole_handshake_over_udp() -> None:
-    with emulator() as emu, robot(emu.address[1]) as go1:
+    with emulator() as (port, final), robot(port) as go1:
         assert isinstance(go1, Robot)
         go1.prepare()
         states: list[str] = []
         rec = go1.perform(SHAKE, on_state=states.append)
         timing = go1.timing()
     assert states == ["waiting", "shaking", "returning", "done"]
-    assert rec.grasp_s is not None and rec.grasp_s > 2.0  # after the detector's settling
+    assert rec.grasp_s is not None and rec.grasp_s > 0.3  # after the detector's settling
     assert rec.shaking_s == pytest.approx(1.0, abs=0.002)
     shaking = rec.window("shaking")
     amplitude = (rec.z[shaking].max() - rec.z[shaking].min()) / 2
     assert 0.025 < amplitude < 0.065  # 5 cm commanded, a hand on the paw
     assert np.all(np.abs(rec.tau) <= np.array([23.7, 23.7, 35.55]))
-    assert emu.stats.rejected == 0 and emu.stats.limit_violations == 0
+    assert final["rejected"] == 0 and final["beyond"] == 0
     assert rec.meta["backend"] == "go1" and rec.meta["link"]["dropped"] == 0
-    assert timing["ticks"] > 5000 and timing["round_trip_p50_us"] > 0
+    assert rec.meta["realtime"].startswith("control process: ")
+    assert timing["ticks"] > 3000 and timing["round_trip_p50_us"] > 0
 
 
 @pytest.mark.slow
 def test_handshake_completes_with_loss_and_jitter() -> None:
-    faults = Faults(drop_rate=0.2, jitter_s=0.0004, corrupt_rate=0.01)
-    with emulator(faults) as emu, robot(emu.address[1]) as go1:
+    faults = ("--drop-rate", "0.2", "--jitter-ms", "0.4", "--corrupt-crc-rate", "0.01")
+    with emulator(*faults) as (port, final), robot(port) as go1:
         go1.prepare()
         rec = go1.perform(SHAKE)
         link = go1.link_stats
     assert rec.grasp_s is not None and rec.shaking_s == pytest.approx(1.0, abs=0.002)
-    assert emu.stats.dropped > 0.1 * emu.stats.applied
-    assert link.bad_crc > 0 and emu.stats.limit_violations == 0
+    assert final["dropped"] > 0.1 * final["commands"]
+    assert link.bad_crc > 0 and final["beyond"] == 0
 
 
 @pytest.mark.slow
-def test_silence_during_the_wait_damps_and_raises() -> None:
-    with emulator(hand=False) as emu, robot(emu.address[1]) as go1:
+def test_silence_during_the_wait_damps_and_raises(tmp_path) -> None:
+    journal = tmp_path / "journal.jsonl"
+    # prepare() takes ~3.3 s of 1 kHz commands (fewer if ticks are skipped): silence comes later,
+    # while the paw waits for a hand that never comes
+    silent = emulator("--silence-after", "5000", hand=False, journal=journal)
+    with silent as (port, _), robot(port) as go1:
         go1.prepare()
-        emu.faults = Faults(silence_after=emu.stats.answered + 200)
         with pytest.raises(RobotFault, match="no valid LowState"):
             go1.perform(SHAKE)
-        for _ in range(100):  # the loop's next tick (a few ms at most) sends damping
-            if emu.last_cmd == damping_cmd():
-                break
-            time.sleep(0.005)
-        assert emu.last_cmd == damping_cmd()
+        damped_at = go1.control.status.link.sent
+    switches = read_journal(journal)
+    # active after the start, then damping once the watchdog saw the silence: the switch came
+    # within one watchdog window of commands after the last answer (and before close)
+    assert [e["damping"] for e in switches] == [True, False, True]
+    assert 5000 <= switches[-1]["received"] <= 5000 + 1000 * GUARDS.watchdog_s + 50
+    assert switches[-1]["received"] <= damped_at + 100
 
 
 def test_no_address_no_robot() -> None:
