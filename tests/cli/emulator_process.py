@@ -53,8 +53,10 @@ def counters(final: str) -> dict[str, int]:
     return {p.split()[1]: int(p.split()[0]) for p in parts}
 
 
-def read_journal(path: Path) -> list[dict]:
-    """The damping journal: [{"t_mono_s", "damping", "received"}, ...] in order."""
+def read_journal(path: Path, kind: str = "damping") -> list[dict]:
+    """The emulator's journal entries that carry key ``kind`` ("damping": the switches to and
+    from damping, {"t_mono_s", "damping", "received", "answered"}; "silence": its start)."""
     if not Path(path).exists():
         return []
-    return [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]
+    entries = [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]
+    return [e for e in entries if kind in e]

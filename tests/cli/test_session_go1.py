@@ -124,7 +124,7 @@ def test_session_completes_with_loss_and_jitter(cli, tmp_path, bench_config) -> 
         (part.split()[1], int(part.split()[0]))
         for part in final.split(": ", 1)[1].strip().split(", ")
     )
-    assert counts["dropped"] > 0.15 * counts["commands"]  # 20 % of the answers never came
+    assert counts["dropped"] > 0.15 * (counts["answered"] + counts["dropped"])  # 20 % never came
     assert counts["rejected"] == 0 and counts["beyond"] == 0
 
 

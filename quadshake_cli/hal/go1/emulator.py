@@ -182,8 +182,9 @@ class EmulatorStats:
 class Go1Emulator:
     """The UDP side. plant: the simulated robot; host/port: where to listen; faults: injection;
     rng: randomness of the faults; limits: what counts as a limit violation; journal: a text file
-    that gets one JSON line ({"t_mono_s", "damping", "received"}) each time the commands switch
-    between damping and not (time.monotonic(), comparable across processes on one machine).
+    that gets one JSON line ({"t_mono_s", "damping", "received", "answered"}) each time the
+    commands switch between damping and not, and one ({"silence": true, ...}) when the injected
+    silence begins (time.monotonic(): comparable across processes on one machine).
 
     Two ways to serve: ``serve`` (lock-step: one physics step per command received, the
     plant stands still while no command comes) and ``serve_realtime`` (the robot's own clock).
@@ -257,14 +258,20 @@ class Go1Emulator:
         damping = all(cmd.motors[i].mode != MODE_SERVO for i in range(N_JOINTS))
         if damping != self._damping:
             self._damping = damping
-            if self.journal is not None:
-                import json
-                import time
+            self._journal({"damping": damping})
 
-                record = {"t_mono_s": time.monotonic(), "damping": damping,
-                          "received": self.stats.received}  # fmt: skip
-                self.journal.write(json.dumps(record) + "\n")
-                self.journal.flush()
+    def _journal(self, record: dict) -> None:
+        """One JSON line in the journal: record + t_mono_s (time.monotonic()) and counters."""
+        if self.journal is None:
+            return
+        import json
+        import time
+
+        st = self.stats
+        record = {"t_mono_s": time.monotonic(), **record, "received": st.received,
+                  "answered": st.answered}  # fmt: skip
+        self.journal.write(json.dumps(record) + "\n")
+        self.journal.flush()
 
     def handle(self, data: bytes, source: tuple[str, int], now_s: float) -> None:
         """Validate, apply and answer one datagram (the reply may be queued for later)."""
@@ -285,6 +292,8 @@ class Go1Emulator:
         """Send one LowState to source through the fault injection (maybe later, maybe never)."""
         st, faults, rng = self.stats, self.faults, self.rng
         if faults.silence_after is not None and st.answered >= faults.silence_after:
+            if st.silenced == 0:
+                self._journal({"silence": True})
             st.silenced += 1
             return
         if faults.drop_rate and rng.random() < faults.drop_rate:
@@ -388,6 +397,7 @@ class Go1Emulator:
                     self.last_state = state
                     self.stats.applied += 1
                     self.answer(state, newest[1], time.perf_counter())
+                self._flush_due(time.perf_counter())
                 continue
             applied = last_cmd if now - last_cmd_s <= hold_s else passive
             with self._lock:
