@@ -10,6 +10,8 @@ import typer
 
 from quadshake_cli.cli.environment import env_of
 
+MAX_CHECK_S = 600.0  # s, the longest `robot check --seconds` listens
+
 app = typer.Typer(help="Drive the robot backends directly.", no_args_is_help=True)
 
 
@@ -236,7 +238,12 @@ def check_cmd(
     ctx: typer.Context,
     robot_ip: str = typer.Option(None, "--robot-ip", help="The Go1's address (no default)."),
     robot_port: int = typer.Option(None, "--robot-port", help="The Go1's UDP port."),
-    seconds: float = typer.Option(2.0, "--seconds", help="How long to listen, s."),
+    seconds: float = typer.Option(2.0, "--seconds", help="How long to listen, s (at most 600)."),
+    local_ip: str = typer.Option(
+        None,
+        "--local-ip",
+        help="This computer's address to bind (default: the one routed to the robot).",
+    ),
 ) -> None:
     """Pre-flight check: link, packet rate, drops, battery, joints, temperatures (damping only)."""
     from quadshake_cli.hal.go1.check import FAIL, WARN, run_check
@@ -250,8 +257,10 @@ def check_cmd(
             "robot check needs the robot's address: give --robot-ip and --robot-port "
             "(there is no default address; for the emulator: --robot-ip 127.0.0.1 --robot-port 8007)"
         )
-    if not seconds > 0:
-        raise typer.BadParameter(f"--seconds {seconds}: must be > 0")
+    if not 0 < seconds <= MAX_CHECK_S:
+        raise typer.BadParameter(
+            f"--seconds {seconds:g}: expected more than 0 and at most {MAX_CHECK_S:g}"
+        )
     try:
         address = RobotAddress(robot_ip, robot_port)
     except LinkError as exc:
@@ -262,6 +271,7 @@ def check_cmd(
         seconds,
         rate_hz=settings.rate_hz,
         local_port=settings.local_port,
+        local_host=local_ip or settings.local_ip or "",
         limits=settings.limits,
         encrypt_crc=settings.encrypt_crc,
     )

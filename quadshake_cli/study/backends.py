@@ -80,6 +80,7 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
             robot_ip=ip,
             robot_port=port,
             local_port=options.local_port or settings.local_port,
+            local_host=settings.local_ip or "",
             limits=settings.limits,
             guards=settings.guards,
             encrypt_crc=settings.encrypt_crc,

@@ -223,3 +223,9 @@ def test_the_cli_refuses_a_bad_bench_config_with_exit_3(cli, tmp_path, monkeypat
     r = cli("robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", "9", "--seconds", "0.1")
     assert r.code == 3, r.err
     assert r.err.strip().count("\n") == 0 and "network.watchdog_s" in r.err
+
+
+@pytest.mark.parametrize("seconds", ["1e9", "0", "-1", "nan"])
+def test_robot_check_listens_a_bounded_time(cli, seconds: str) -> None:
+    r = cli("robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", "9", "--seconds", seconds)
+    assert r.code == 2 and "--seconds" in r.err and "at most 600" in r.err

@@ -508,17 +508,19 @@ class PyBulletPlant:
         self._calf = calf
 
     def _add_rotor_inertia(self, per_joint_kgm2: Sequence[float]) -> None:
-        """Add each motor's reflected rotor inertia (kg·m², hip/thigh/calf) to the link it
-        drives, about the joint's axis (an approximation: PyBullet has no joint armature; the
-        inertia is added to the link's principal moment along the joint axis)."""
+        """Add each motor's reflected rotor inertia (kg·m², hip/thigh/calf) to the link it drives.
+
+        PyBullet has no joint armature; the inertia is added to all three principal moments of
+        the link (a sphere's worth: adding it to one axis alone would break the triangle
+        inequality of an inertia tensor, which the solver does not survive). About the joint's
+        axis this is exactly the reflected inertia; about the others it overstates the link's.
+        """
         w = self.world
         pb, cid = w.pb, w.cid
         for i, joint in enumerate(w.joints):
             info = pb.getDynamicsInfo(w.robot, joint, physicsClientId=cid)
-            inertia = list(info[2])
-            axis = pb.getJointInfo(w.robot, joint, physicsClientId=cid)[13]
-            k = max(range(3), key=lambda j: abs(axis[j]))
-            inertia[k] += float(per_joint_kgm2[i % 3])
+            extra = float(per_joint_kgm2[i % 3])
+            inertia = [float(v) + extra for v in info[2]]
             pb.changeDynamics(w.robot, joint, localInertiaDiagonal=inertia, physicsClientId=cid)
 
     def _fr_foot(self) -> tuple[float, float, float]:

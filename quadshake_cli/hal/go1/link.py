@@ -67,6 +67,21 @@ class RobotAddress:
         return f"{self.host}:{self.port}"
 
 
+def route_source(peer: tuple[str, int]) -> str:
+    """The local IPv4 address the OS would send from to reach peer (ip, port).
+
+    A UDP socket's connect() sends nothing: the kernel only chooses the route, and getsockname()
+    tells its source address (127.0.0.1 for the emulator on loopback; the laptop's address on the
+    robot's network for a real Go1). LinkError when no route leads there.
+    """
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        try:
+            probe.connect(peer)
+        except OSError as exc:
+            raise LinkError(f"no route to the robot at {peer[0]}:{peer[1]}: {exc}") from exc
+        return probe.getsockname()[0]
+
+
 @dataclass
 class LinkStats:
     """Counters since the link opened. dropped = bad_length + bad_head + bad_crc + foreign."""
@@ -89,8 +104,9 @@ class UdpLink:
     """A non-blocking UDP link to one robot.
 
     remote: the robot's RobotAddress (required); local_port: UDP port to bind (0 = any free one);
-    local_host: interface to bind ("" = all; "127.0.0.1" in tests); encrypt_crc: send the
-    transformed CRC; clock: s, for ``last_state_s``.
+    local_host: the interface address to bind ("": the one the OS routes to the robot, see
+    :func:`route_source` — never all interfaces); encrypt_crc: send the transformed CRC;
+    clock: s, for ``last_state_s``.
     """
 
     def __init__(
@@ -110,6 +126,8 @@ class UdpLink:
         self.stats = LinkStats()
         self.last_state: LowState | None = None
         self.last_state_s: float = -math.inf
+        if not local_host:
+            local_host = route_source(self._peer)
         sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
             sock.setblocking(False)

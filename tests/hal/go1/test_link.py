@@ -151,3 +151,16 @@ def test_no_robot_address_is_written_in_the_backend() -> None:
     for path in Path(go1_pkg.__file__).parent.glob("*.py"):
         for match in ipv4.finditer(path.read_text()):
             assert match.group(0) in NOT_ROBOTS, f"{path.name}: {match.group(0)}"
+
+
+def test_the_link_binds_the_interface_that_reaches_the_robot(robot: socket.socket) -> None:
+    """Without a local address the socket binds the route's source (loopback here), never all
+    interfaces (0.0.0.0)."""
+    from quadshake_cli.hal.go1.link import route_source
+
+    port = robot.getsockname()[1]
+    with UdpLink(RobotAddress(LOOPBACK, port)) as lnk:
+        assert lnk.local_address[0] == LOOPBACK
+    assert route_source((LOOPBACK, port)) == LOOPBACK
+    with pytest.raises(LinkError, match="cannot bind"):
+        UdpLink(RobotAddress(LOOPBACK, port), local_host="203.0.113.7")  # not ours: refused
