@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 DEMO_DIR ?= $(shell mktemp -d -t quadshake-demo-XXXXXX)
 
-.PHONY: install test lint demo bench clean
+.PHONY: install test test-fast lint demo bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,6 +21,10 @@ lint: install
 
 test: install lint
 	$(BIN)/python -m pytest
+
+# the development lane: no slow tests (whole sessions, UDP against the emulator), stop at the first failure
+test-fast: install
+	$(BIN)/python -m pytest -m "not slow" -x
 
 demo: install
 	$(BIN)/python bench/demo.py --dir $(DEMO_DIR)
