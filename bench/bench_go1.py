@@ -6,9 +6,12 @@ Prints one table: encode / decode of LowCmd (614 B) and LowState (807 B), the CR
 path vs the table-driven reference), the safety clamp, and the client's per-tick total
 (clamp + encode LowCmd + decode LowState), each with its share of a 1 kHz period.
 
-Then the control loop itself against the PyBullet emulator, run in its own process on loopback:
-period p50 / p99 / max, share of missed deadlines, round trip (``--loop-s`` seconds, 20 by default,
-2 with ``--quick``; the robot stands under joint PD).
+Then the control process (the 1 kHz loop in a process of its own) against the PyBullet emulator,
+run in its own process on loopback, the robot held standing, side by side: (a) a quiet machine,
+(b) two CPU-bound processes, (c) the session process stalled for 1 s — each without and with
+real-time scheduling: period p50 / p99 / max, its error, missed deadlines, watchdog trips
+(``--loop-s`` seconds per run, 20 by default, 2 with ``--quick``). Last, the latency from a SIGKILL
+of the session process to the first damping command the emulator receives.
 """
 
 from __future__ import annotations
@@ -58,48 +61,163 @@ def per_call_us(fn, number: int, repeat: int) -> float:
     return min(timeit.repeat(fn, number=number, repeat=repeat)) / number * 1e6
 
 
-def loop_timing(seconds: float, rate_hz: float) -> dict[str, float]:
-    """Run the ControlLoop for ``seconds`` against an emulator subprocess on 127.0.0.1."""
+def _free_port() -> int:
     import socket
-    import subprocess
-    import time
-
-    from quadshake_cli.hal.go1.link import RobotAddress, UdpLink
-    from quadshake_cli.hal.go1.loop import ControlLoop
-    from quadshake_cli.hal.go1.safety import GuardSettings, Safety
 
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
         probe.bind(("127.0.0.1", 0))
-        port = probe.getsockname()[1]
-    code = (
-        "from quadshake_cli.hal.go1.emulator import run_emulator; "
-        f"run_emulator('127.0.0.1', {port})"
-    )
+        return probe.getsockname()[1]
+
+
+def _emulator(port: int, journal: Path | None = None):
+    """`robot emulate` on its own 1 kHz clock, in its own process, with real-time priority
+    where granted (it stands in for the robot, whose board is real-time: the figures below are
+    about *our* loop). The process, once it listens."""
+    import shutil
+    import subprocess
+
     root = Path(__file__).resolve().parents[1]
-    proc = subprocess.Popen([sys.executable, "-c", code], cwd=root)
-    link = UdpLink(RobotAddress("127.0.0.1", port), local_host="127.0.0.1")
+    cmd = [sys.executable, "-m", "quadshake_cli", "robot", "emulate", "--port", str(port)]
+    if journal is not None:
+        cmd += ["--journal", str(journal)]
+    chrt = shutil.which("chrt")
+    if chrt is not None and subprocess.run([chrt, "-f", "40", "true"]).returncode == 0:
+        cmd = [chrt, "-f", "40", *cmd]
+    proc = subprocess.Popen(
+        cmd, cwd=root, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+        env={**__import__("os").environ, "PYTHONPATH": str(root)},
+    )  # fmt: skip
+    proc.stderr.readline()  # the status line: listening
+    return proc
+
+
+def _stop(proc) -> None:
+    import signal
+
+    proc.send_signal(signal.SIGINT)
     try:
-        deadline = time.monotonic() + 30.0
-        while link.last_state is None and time.monotonic() < deadline:  # emulator starting
-            link.send(LowCmd())
-            link.wait(0.05)
-        if link.last_state is None:
+        proc.communicate(timeout=20)
+    except Exception:  # noqa: BLE001
+        proc.kill()
+
+
+def _hogs(n: int) -> list:
+    import subprocess
+
+    return [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n)]
+
+
+def _stall_session(seconds: float) -> None:
+    """Stall this (the session) process as a large full garbage collection would: the main
+    thread holds the interpreter (no other thread of this process runs) for ``seconds``."""
+    import gc
+    import time
+
+    junk = [[i] for i in range(200_000)]  # a heap with many objects for the collector
+    end = time.perf_counter() + seconds
+    sys.setswitchinterval(10.0)  # keep the interpreter: the session's threads starve too
+    try:
+        while time.perf_counter() < end:
+            gc.collect()
+    finally:
+        sys.setswitchinterval(0.005)
+        del junk
+
+
+def control_process_timing(
+    seconds: float, scenario: str, realtime: bool, rate_hz: float = 1000.0
+) -> dict[str, float | str]:
+    """The control process holding the robot standing for ``seconds`` against the emulator
+    process; scenario "quiet", "hogs" (two CPU-bound processes) or "stall" (this session
+    process stalled for 1 s in the middle). The loop's timing and whether a guard tripped."""
+    import time
+
+    from quadshake_cli.hal.go1.control_process import ControlConfig, ControlProcess, GlideSpec
+    from quadshake_cli.hal.go1.link import RobotAddress
+    from quadshake_cli.hal.go1.settings import load_go1_settings
+    from quadshake_cli.handshake.settings import ControllerSettings
+
+    port = _free_port()
+    emu = _emulator(port)
+    hogs = _hogs(2) if scenario == "hogs" else []
+    settings = load_go1_settings(bench_config="")  # the shipped guards: a 20 ms watchdog
+    config = ControlConfig(
+        RobotAddress("127.0.0.1", port), settings.limits, settings.guards,
+        ControllerSettings(rate_hz=rate_hz), local_host="127.0.0.1", realtime=realtime,
+    )  # fmt: skip
+    control = ControlProcess(config)
+    try:
+        control.start()
+        if not control.wait_status(lambda s: s.state is not None, 30.0):
             raise RuntimeError("the emulator did not answer")
         stand = (0.0, 0.8, -1.6) * 4
-        hold = LowCmd([MotorCmd(0x0A, q, 0.0, 0.0, 100.0, 2.0) for q in stand] + [MotorCmd()] * 8)
-        safety = Safety(SafetyLimits(), GuardSettings(watchdog_s=0.1), time.perf_counter)
-        loop = ControlLoop(link, safety, rate_hz=rate_hz)
-        loop.set_behaviour(lambda state, t: hold)
-        loop.start()
-        time.sleep(seconds)
-        loop.stop(damping_ticks=1)
-        summary = loop.stats.summary(loop.period_s)
-        summary["fault"] = safety.fault or "none"  # type: ignore[assignment]
-        return summary
+        control.run(GlideSpec(None, stand, 1.0, 100.0, 2.0))
+        if scenario == "stall":
+            time.sleep(seconds / 2)
+            _stall_session(1.0)
+            time.sleep(max(0.0, seconds / 2 - 1.0))
+        else:
+            time.sleep(seconds)
+        summary: dict[str, float | str] = dict(control.timing(timeout_s=10.0))
+        fault = control.fault or ""
+        summary["watchdog_trips"] = float("no valid LowState" in fault)
+        summary["fault"] = fault or "none"
+        summary["realtime"] = control.realtime
     finally:
-        link.close()
-        proc.terminate()
-        proc.wait(timeout=10)
+        control.close()
+        for h in hogs:
+            h.kill()
+            h.wait()
+        _stop(emu)
+    return summary
+
+
+def kill_latency_ms(repeat: int) -> list[float]:
+    """SIGKILL a session process whose control process holds the robot standing: ms from the
+    kill to the first damping command the emulator received, ``repeat`` times."""
+    import signal
+    import subprocess
+    import tempfile
+    import time
+
+    root = Path(__file__).resolve().parents[1]
+    sys.path.insert(0, str(root / "tests" / "cli"))
+    from emulator_process import read_journal
+
+    session = (
+        "import sys, time\n"
+        "from quadshake_cli.hal.go1.control_process import ControlConfig, ControlProcess, GlideSpec\n"
+        "from quadshake_cli.hal.go1.link import RobotAddress\n"
+        "from quadshake_cli.hal.go1.settings import load_go1_settings\n"
+        "from quadshake_cli.handshake.settings import ControllerSettings\n"
+        "s = load_go1_settings(bench_config='')\n"
+        "c = ControlProcess(ControlConfig(RobotAddress('127.0.0.1', int(sys.argv[1])), s.limits,"
+        " s.guards, ControllerSettings(), local_host='127.0.0.1'))\n"
+        "c.start(); c.wait_status(lambda st: st.state is not None, 30)\n"
+        "c.run(GlideSpec(None, (0.0, 0.8, -1.6) * 4, 0.5, 100.0, 2.0))\n"
+        "time.sleep(1.0); print('holding', flush=True); time.sleep(60)\n"
+    )
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(repeat):
+            journal = Path(tmp) / f"journal-{i}.jsonl"
+            port = _free_port()
+            emu = _emulator(port, journal)
+            try:
+                proc = subprocess.Popen(
+                    [sys.executable, "-c", session, str(port)], cwd=root,
+                    stdout=subprocess.PIPE, text=True,
+                )  # fmt: skip
+                proc.stdout.readline()
+                killed = time.monotonic()
+                proc.send_signal(signal.SIGKILL)
+                proc.wait()
+                time.sleep(1.0)
+            finally:
+                _stop(emu)
+            damped = [e for e in read_journal(journal) if e["damping"] and e["t_mono_s"] >= killed]
+            out.append(1000 * (damped[0]["t_mono_s"] - killed) if damped else float("nan"))
+    return out
 
 
 class _PowerPlant:
@@ -229,20 +347,41 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:40s} {us:9.2f} {us / 10:9.2f}%  {note}")
     seconds = args.loop_s if args.loop_s is not None else (2.0 if args.quick else 20.0)
     if seconds > 0:
-        s = loop_timing(seconds, args.rate)
-        period = 1e6 / args.rate
-        print(f"\ncontrol loop at {args.rate:g} Hz for {seconds:g} s against the emulator process")
-        print(f"{'figure':40s} {'value':>12s}  target")
-        print(f"{'ticks':40s} {s['ticks']:12.0f}")
-        print(f"{'period p50 (µs)':40s} {s['period_p50_us']:12.1f}  {period:g}")
-        print(f"{'period p99 (µs)':40s} {s['period_p99_us']:12.1f}")
-        print(f"{'period max (µs)':40s} {s['period_max_us']:12.1f}")
-        print(f"{'period error p99 (µs)':40s} {s['period_error_p99_us']:12.1f}  <= 200")
-        print(f"{'missed deadlines (%)':40s} {100 * s['missed_share']:12.3f}  <= 0.1")
-        print(f"{'no answer within the tick (%)':40s} {100 * s['no_reply_share']:12.3f}")
-        print(f"{'round trip p50 (µs)':40s} {s['round_trip_p50_us']:12.1f}")
-        print(f"{'round trip p99 (µs)':40s} {s['round_trip_p99_us']:12.1f}")
-        print(f"{'safety fault':40s} {s['fault']:>12s}")
+        print(
+            f"\ncontrol process at {args.rate:g} Hz, {seconds:g} s per run, robot held standing, "
+            "against the emulator process (own 1 kHz clock); shipped 20 ms watchdog"
+        )
+        head = (
+            f"{'scenario':22s} {'real-time':>9s} {'p50 µs':>8s} {'p99 µs':>8s} {'max µs':>9s} "
+            f"{'err p99':>8s} {'missed %':>9s} {'no-reply %':>10s} {'trips':>5s}  fault"
+        )
+        print(head)
+        lines = []
+        for scenario, label in (
+            ("quiet", "(a) quiet"), ("hogs", "(b) two CPU hogs"), ("stall", "(c) session stall 1 s"),
+        ):  # fmt: skip
+            for realtime in (False, True):
+                r = control_process_timing(seconds, scenario, realtime, args.rate)
+                lines.append(r["realtime"])
+                print(
+                    f"{label:22s} {'asked' if realtime else 'no':>9s} {r['period_p50_us']:8.0f} "
+                    f"{r['period_p99_us']:8.0f} {r['period_max_us']:9.0f} "
+                    f"{r['period_error_p99_us']:8.0f} {100 * r['missed_share']:9.3f} "
+                    f"{100 * r['no_reply_share']:10.2f} {r['watchdog_trips']:5.0f}  {r['fault']}",
+                    flush=True,
+                )
+        print("targets with real-time in (b), (c): err p99 <= 200 µs, missed <= 0.1 %, no trip")
+        for line in sorted(set(lines)):
+            print(f"  {line}")
+        kills = kill_latency_ms(3 if args.quick else 10)
+        finite = sorted(k for k in kills if k == k)
+        if finite:
+            print(
+                f"session SIGKILLed → damping at the robot: median {finite[len(finite) // 2]:.1f} ms, "
+                f"max {finite[-1]:.1f} ms over {len(kills)} kills ({len(kills) - len(finite)} never)"
+            )
+        else:
+            print(f"session SIGKILLed → damping at the robot: never seen in {len(kills)} kills")
     return 0
 
 

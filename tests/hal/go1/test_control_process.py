@@ -9,7 +9,6 @@ generously here; bench/bench_go1.py measures them).
 
 from __future__ import annotations
 
-import contextlib
 import os
 import signal
 import subprocess
@@ -19,8 +18,6 @@ from pathlib import Path
 
 import pytest
 from emulator_process import counters, read_journal, start_emulator, stop_emulator
-
-from quadshake_cli.hal.go1.control_process import ask_realtime
 
 HERE = Path(__file__).resolve().parent
 TINY = HERE.parents[1] / "data" / "tiny.yaml"
@@ -127,21 +124,20 @@ def test_a_stalled_session_process_does_not_reach_the_robot(tmp_path) -> None:
 
 
 def test_realtime_report_is_one_line_and_never_raises() -> None:
-    import gc
-
-    was = gc.isenabled()
-    try:
-        line = ask_realtime(enabled=True)
-        assert "\n" not in line and line.startswith("control process: ")
-        assert "SCHED_FIFO" in line and "gc frozen" in line
-        assert not gc.isenabled()
-        assert "not asked" in ask_realtime(enabled=False)
-    finally:
-        gc.unfreeze()
-        if was:
-            gc.enable()
-        # a test run with privileges must not keep SCHED_FIFO for the rest of the suite
-        with contextlib.suppress(OSError):
-            os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
-        if hasattr(os, "sched_setaffinity"):
-            os.sched_setaffinity(0, range(os.cpu_count() or 1))
+    """In a process of its own (it changes the scheduler, locks memory, freezes the GC)."""
+    code = (
+        "import gc; from quadshake_cli.hal.go1.control_process import ask_realtime; "
+        "print(ask_realtime(enabled=True)); print(gc.isenabled()); "
+        "print(ask_realtime(enabled=False))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True
+    ).stdout.splitlines()
+    assert len(out) == 3
+    asked, gc_enabled, not_asked = out
+    assert asked.startswith("control process: ") and "SCHED_FIFO" in asked
+    assert "mlockall" in asked and "gc frozen" in asked
+    # granted (root, CAP_SYS_NICE) or refused with the reason: either way one line, no exception
+    assert ("SCHED_FIFO 50" in asked) != ("SCHED_FIFO refused" in asked)
+    assert gc_enabled == "False"
+    assert "real-time not asked for" in not_asked
