@@ -45,6 +45,10 @@ network:
   # past the SDK's −2.721); joint targets are clamped to the limits from the first command.
   position_margin_rad: 0.087  # rad (5°, the SDK's default); null disables the guard
   overheat_c: 90              # °C, a motor this hot (or reporting mode 0x08) damps the legs
+  battery_min_pct: 15         # %, a lower battery charge during the session damps the legs
+  # The operator's e-stop on the remote, in low-level mode: these buttons held together damp the
+  # legs (Unitree's own damping combination; bits of LowState.wirelessRemote bytes 2–3).
+  estop_buttons: [L2, B]
 
 bench_bounds:
   # What a bench config (QUADSHAKE_GO1_CONFIG / --bench-config) may set in network:, [min, max].
@@ -54,6 +58,7 @@ bench_bounds:
   power_factor: [1.0, 10.0]           # × 100 W (null disables the guard)
   position_margin_rad: [0.0, 0.35]    # rad (null disables the guard)
   overheat_c: [40, 90]                # °C
+  battery_min_pct: [5, 80]            # %
   rate_hz: [500, 1000]                # Hz, exactly one of the two
   first_torque_nm: [0.0, 5.0]         # N·m
   soft_start_s: [0.0, 2.0]            # s

@@ -310,22 +310,53 @@ class Watchdog:
 # ------------------------------------------------------------------------------------ supervisor
 
 
+# the remote's buttons: bit i of the u16 at bytes 2–3 of LowState.wirelessRemote (little-endian;
+# Unitree's xKeySwitchUnion in unitree_legged_sdk's joystick.h)
+REMOTE_BUTTONS = (
+    "R1", "L1", "start", "select", "R2", "L2", "F1", "F2",
+    "A", "B", "X", "Y", "up", "right", "down", "left",
+)  # fmt: skip
+
+
+def remote_buttons(state: LowState) -> int:
+    """The remote's button bits in a LowState (0 when nothing is pressed or no remote)."""
+    raw = state.wireless_remote
+    return raw[2] | (raw[3] << 8) if len(raw) >= 4 else 0
+
+
+def button_mask(names) -> int:
+    """The bit mask of the named remote buttons (REMOTE_BUTTONS); ValueError for an unknown one."""
+    mask = 0
+    for name in names:
+        if name not in REMOTE_BUTTONS:
+            raise ValueError(f"unknown remote button {name!r}: one of {', '.join(REMOTE_BUTTONS)}")
+        mask |= 1 << REMOTE_BUTTONS.index(name)
+    return mask
+
+
 @dataclass(frozen=True)
 class GuardSettings:
     """watchdog_s: s without a valid LowState; tilt_limit_deg: deg from the reference attitude;
     power_factor: PowerProtect factor (limit factor × 100 W), None disables it;
-    position_margin_rad: PositionProtect margin, None disables it; overheat_c: °C."""
+    position_margin_rad: PositionProtect margin, None disables it; overheat_c: °C;
+    battery_min_pct: %, a lower state of charge damps the legs (a state reporting 0 % is taken
+    as "not reported"); estop_buttons: the remote's buttons (REMOTE_BUTTONS) that, held together,
+    damp the legs (empty: no remote e-stop)."""
 
     watchdog_s: float = 0.02
     tilt_limit_deg: float = 15.0
     power_factor: float | None = 2.0  # robots/go1.yaml explains the choice
     position_margin_rad: float | None = 0.087
     overheat_c: int = 90
+    battery_min_pct: int = 15
+    estop_buttons: tuple[str, ...] = ("L2", "B")
 
     @classmethod
     def from_mapping(cls, network: Mapping) -> GuardSettings:
         """From the ``network:`` section of robots/go1.yaml (watchdog_s, tilt_limit_deg, ...)."""
         kw = {k: network[k] for k in cls.__dataclass_fields__ if k in network}
+        if "estop_buttons" in kw:
+            kw["estop_buttons"] = tuple(kw["estop_buttons"] or ())
         return cls(**kw)
 
 
@@ -358,6 +389,7 @@ class Safety:
         self.fault: str | None = None
         self.position_armed = False
         self._damping = damping_cmd()
+        self._estop_mask = button_mask(guards.estop_buttons)
         self.last_state: LowState | None = None
         self.clock = clock
         self._enabled_s: list[float | None] = [None] * N_JOINTS  # when each joint was enabled
@@ -392,6 +424,12 @@ class Safety:
             reason = position_protect(state, self.limits, self.guards.position_margin_rad)
         if reason is None and self.power is not None and not self.power.check(state):
             reason = f"power protection: {measured_power_w(state):.0f} W > {self.power.limit_w:g} W"
+        mask = self._estop_mask
+        if reason is None and mask and remote_buttons(state) & mask == mask:
+            reason = f"remote e-stop ({'+'.join(self.guards.estop_buttons)} held)"
+        soc = state.bms.soc
+        if reason is None and 0 < soc < self.guards.battery_min_pct:
+            reason = f"battery at {soc} % (below {self.guards.battery_min_pct} %): charge it"
         if reason is None:
             for name, m in zip(JOINT_NAMES, state.motors, strict=False):
                 if m.mode == MODE_OVERHEAT or m.temperature >= self.guards.overheat_c:

@@ -55,7 +55,8 @@ LIMIT_VECTORS = ("joint_min_rad", "joint_max_rad", "torque_nm", "speed_radps")
 LIMIT_SCALARS = ("kp_max", "kd_max", "first_torque_nm", "soft_start_s")
 NETWORK_KEYS = (
     "robot_ip", "robot_port", "local_port", "local_ip", "rate_hz", "watchdog_s", "encrypt_crc",
-    "tilt_limit_deg", "power_factor", "position_margin_rad", "overheat_c",
+    "tilt_limit_deg", "power_factor", "position_margin_rad", "overheat_c", "battery_min_pct",
+    "estop_buttons",
 )  # fmt: skip
 NULLABLE = ("power_factor", "position_margin_rad", "robot_ip", "robot_port", "local_ip")
 
@@ -121,7 +122,18 @@ def check_bench(path: Path, data: Mapping, shipped: Mapping) -> None:
             raise ConfigError(f"{path}: unknown key {where}")
         if value is None and key in NULLABLE:
             continue
-        if key == "encrypt_crc":
+        if key == "estop_buttons":
+            from quadshake_cli.hal.go1.safety import button_mask
+
+            if not isinstance(value, list | tuple) or not all(isinstance(b, str) for b in value):
+                raise ConfigError(
+                    f"{path}: {where}: expected a list of button names, got {value!r}"
+                )
+            try:
+                button_mask(value)
+            except ValueError as exc:
+                raise ConfigError(f"{path}: {where}: {exc}") from exc
+        elif key == "encrypt_crc":
             if not isinstance(value, bool):
                 raise ConfigError(f"{path}: {where}: expected true or false, got {value!r}")
         elif key in ("robot_ip", "local_ip"):

@@ -302,3 +302,63 @@ def test_first_torque_bound_comes_from_the_robot_settings() -> None:
 
     limits = load_go1_settings(bench_config="").limits
     assert limits.first_torque_nm == 2.0 and limits.soft_start_s == 0.5
+
+
+def with_remote(state: LowState, *buttons: str) -> LowState:
+    """state with the remote's buttons held (bits of wirelessRemote bytes 2–3)."""
+    from dataclasses import replace
+
+    from quadshake_cli.hal.go1.safety import button_mask
+
+    mask = button_mask(buttons)
+    raw = bytearray(40)
+    raw[2], raw[3] = mask & 0xFF, mask >> 8
+    return replace(state, wireless_remote=bytes(raw))
+
+
+def test_the_remote_e_stop_damps_only_with_all_its_buttons() -> None:
+    from quadshake_cli.hal.go1.safety import remote_buttons
+
+    assert remote_buttons(with_remote(state_with(), "L2", "B")) == (1 << 5) | (1 << 9)
+    for held, trips in ((("L2",), False), (("B",), False), (("A", "B"), False),
+                        (("L2", "B"), True), (("L2", "B", "up"), True)):  # fmt: skip
+        safety = Safety(LIMITS, GuardSettings(estop_buttons=("L2", "B")), FakeClock())
+        safety.on_state(with_remote(state_with(), *held))
+        assert (safety.fault is not None) is trips, held
+        if trips:
+            assert "remote e-stop (L2+B held)" in safety.fault
+            assert safety.command(LowCmd()) == damping_cmd()
+    quiet = Safety(LIMITS, GuardSettings(estop_buttons=()), FakeClock())
+    quiet.on_state(with_remote(state_with(), "L2", "B"))
+    assert quiet.fault is None  # no e-stop configured
+    with pytest.raises(ValueError, match="unknown remote button 'Z'"):
+        Safety(LIMITS, GuardSettings(estop_buttons=("Z",)), FakeClock())
+
+
+def test_a_low_battery_during_the_session_damps() -> None:
+    from dataclasses import replace
+
+    from quadshake_cli.hal.go1.wire import BmsState
+
+    for soc, trips in ((90, False), (15, False), (14, True), (0, False)):  # 0 %: not reported
+        safety = Safety(LIMITS, GuardSettings(battery_min_pct=15), FakeClock())
+        safety.on_state(replace(state_with(), bms=BmsState(soc=soc)))
+        assert (safety.fault is not None) is trips, soc
+    assert "battery at 14 % (below 15 %)" in safety_fault_for(14)
+
+
+def safety_fault_for(soc: int) -> str:
+    from dataclasses import replace
+
+    from quadshake_cli.hal.go1.wire import BmsState
+
+    safety = Safety(LIMITS, GuardSettings(battery_min_pct=15), FakeClock())
+    safety.on_state(replace(state_with(), bms=BmsState(soc=soc)))
+    return safety.fault or ""
+
+
+def test_e_stop_and_battery_come_from_the_robot_settings() -> None:
+    from quadshake_cli.hal.go1.settings import load_go1_settings
+
+    guards = load_go1_settings(bench_config="").guards
+    assert guards.estop_buttons == ("L2", "B") and guards.battery_min_pct == 15
