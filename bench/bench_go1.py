@@ -73,6 +73,7 @@ def _emulator(port: int, journal: Path | None = None):
     """`robot emulate` on its own 1 kHz clock, in its own process, with real-time priority
     where granted (it stands in for the robot, whose board is real-time: the figures below are
     about *our* loop). The process, once it listens."""
+    import os
     import shutil
     import subprocess
 
@@ -80,12 +81,14 @@ def _emulator(port: int, journal: Path | None = None):
     cmd = [sys.executable, "-m", "quadshake_cli", "robot", "emulate", "--port", str(port)]
     if journal is not None:
         cmd += ["--journal", str(journal)]
-    chrt = shutil.which("chrt")
+    chrt, taskset = shutil.which("chrt"), shutil.which("taskset")
     if chrt is not None and subprocess.run([chrt, "-f", "40", "true"]).returncode == 0:
         cmd = [chrt, "-f", "40", *cmd]
+        if taskset is not None and (os.cpu_count() or 1) > 1:
+            cmd = [taskset, "-c", "0", *cmd]  # the control process pins itself to the last CPU
     proc = subprocess.Popen(
         cmd, cwd=root, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
-        env={**__import__("os").environ, "PYTHONPATH": str(root)},
+        env={**os.environ, "PYTHONPATH": str(root)},
     )  # fmt: skip
     proc.stderr.readline()  # the status line: listening
     return proc

@@ -383,7 +383,10 @@ class _Supervisor:
 def control_main(conn, config: ControlConfig) -> None:
     """The control process's body (multiprocessing target): open the link, run the loop until
     closed or orphaned, damp, exit."""
+    from quadshake_cli.hal.go1 import behaviours  # noqa: F401 - imported now, not inside a tick
     from quadshake_cli.hal.go1.loop import ControlLoop
+    from quadshake_cli.hal.recording import RecordingBuffer  # noqa: F401
+    from quadshake_cli.handshake.state_machine import HandshakeStateMachine  # noqa: F401
 
     stop_flag: list[str] = []
     try:
