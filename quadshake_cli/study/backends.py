@@ -28,6 +28,7 @@ class BackendOptions:
     hand: object | None = None
     seed: int = 0
     bench_config: Path | None = None
+    raw_log_dir: Path | None = None  # go1: where the raw LowCmd/LowState log goes (None: none)
 
 
 def robot_address(options: BackendOptions) -> tuple[str | None, int | None]:
@@ -81,6 +82,7 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
             robot_port=port,
             local_port=options.local_port or settings.local_port,
             local_host=settings.local_ip or "",
+            raw_log_dir=options.raw_log_dir,
             limits=settings.limits,
             guards=settings.guards,
             encrypt_crc=settings.encrypt_crc,

@@ -62,7 +62,8 @@ class ControlConfig:
 
     rate_hz: 1000 or 500; realtime: ask for real-time scheduling; cpu: CPU to pin to under
     SCHED_FIFO (None: the last one); exit_damping_s: s of damping sent after the session process
-    is gone or asked to close, before the process exits.
+    is gone or asked to close, before the process exits; raw_log_path: where the raw log of
+    every tick goes (rawlog.py; None: no raw log).
     """
 
     address: RobotAddress
@@ -75,6 +76,7 @@ class ControlConfig:
     realtime: bool = True
     cpu: int | None = None
     exit_damping_s: float = 0.5
+    raw_log_path: str | None = None
 
 
 @dataclass(frozen=True)
@@ -264,8 +266,12 @@ class _Supervisor:
     """Runs once per tick (ControlLoop.run's ``between``): messages in, reports out, and the
     checks that the session process is still there."""
 
-    def __init__(self, loop, channel: _Channel, config: ControlConfig, stop_flag) -> None:
+    def __init__(
+        self, loop, channel: _Channel, config: ControlConfig, stop_flag, raw_log=None
+    ) -> None:
         self.loop, self.channel, self.config = loop, channel, config
+        self.raw_log = raw_log
+        self._last_tick_s: float | None = None
         self.stop_flag = stop_flag  # list: [reason] once the process should end
         self.ppid = os.getppid()
         self.current: tuple[int, object] | None = None
@@ -327,6 +333,14 @@ class _Supervisor:
 
     def __call__(self) -> None:
         channel, loop = self.channel, self.loop
+        if self.raw_log is not None and loop.last_sent is not None:
+            t = loop.last_tick_s
+            period = 0.0 if self._last_tick_s is None else t - self._last_tick_s
+            self._last_tick_s = t
+            self.raw_log.add(
+                t, period, loop.last_new, loop.safety.fault is not None, loop.link.last_state,
+                loop.last_sent,
+            )  # fmt: skip
         while True:
             try:
                 msg = channel.inbox.get_nowait()
@@ -400,8 +414,17 @@ def control_main(conn, config: ControlConfig) -> None:
         return
     safety = Safety(config.limits, config.guards, time.perf_counter)
     loop = ControlLoop(link, safety, config.controller.rate_hz, time.perf_counter)
+    # before any helper thread exists: threads inherit the scheduling policy and the CPU, so a
+    # helper holding the interpreter is never preempted by an ordinary process while the loop
+    # waits for it (a priority inversion through the GIL)
+    line = ask_realtime(config.realtime, config.cpu)
     channel = _Channel(conn)
-    supervisor = _Supervisor(loop, channel, config, stop_flag)
+    raw_log = None
+    if config.raw_log_path:
+        from quadshake_cli.hal.go1.rawlog import RawLog
+
+        raw_log = RawLog(config.raw_log_path)
+    supervisor = _Supervisor(loop, channel, config, stop_flag, raw_log)
 
     def on_signal(signum: int, _frame) -> None:
         safety.trip(f"{signal.Signals(signum).name} to the control process")
@@ -409,7 +432,6 @@ def control_main(conn, config: ControlConfig) -> None:
 
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, on_signal)
-    line = ask_realtime(config.realtime, config.cpu)
     # the loop thread gets the interpreter back within 0.2 ms when a helper thread holds it
     sys.setswitchinterval(SWITCH_INTERVAL_S)
     channel.put(("ready", line, link.local_address))
@@ -417,6 +439,8 @@ def control_main(conn, config: ControlConfig) -> None:
         loop.run(between=supervisor)
     finally:
         link.close()
+        if raw_log is not None:
+            raw_log.close()
         channel.put(("status", supervisor.status(full=True)))
         channel.flush()
 

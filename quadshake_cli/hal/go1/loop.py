@@ -153,6 +153,10 @@ class ControlLoop:
         self.t0_s = 0.0
         self.error: BaseException | None = None
         self._old_switch: float | None = None
+        # the last tick, for a raw log: the command sent, its start (s), whether a state came
+        self.last_sent: LowCmd | None = None
+        self.last_tick_s = 0.0
+        self.last_new = False
 
     # -- control from other threads -------------------------------------------------------------
     def set_behaviour(self, behaviour: Behaviour | None) -> None:
@@ -219,10 +223,13 @@ class ControlLoop:
                         safety.trip(f"control error: {type(exc).__name__}: {exc}")
                         wanted = damping_cmd()
                 sent_at = self.clock()
-                link.send(safety.command(wanted))
+                sent = safety.command(wanted)
+                link.send(sent)
+                self.last_sent, self.last_tick_s = sent, tick
                 # wait for the answer (fresh state for the next tick, and the round trip)
                 budget = sched.next_s + self.period_s - sent_at - 2 * sched.spin_s
                 got = link.wait(min(self.reply_wait_s, budget))
+                self.last_new = new is not None or got is not None
                 if got is not None:
                     safety.on_state(got)
                     rtt = self.clock() - sent_at

@@ -50,6 +50,8 @@ class Go1Robot:
     detector measures the free paw's nominal torques); realtime: let the control process ask for
     real-time scheduling (control_process.ask_realtime; never needed for safety).
     local_host: the interface to bind ("": the one the OS routes to the robot, never all).
+    raw_log_dir: a folder for the raw log of every LowCmd/LowState (rawlog.py), one
+    ``go1-raw-<UTC time>.npy`` per connection (None: no raw log).
     """
 
     def __init__(
@@ -70,6 +72,7 @@ class Go1Robot:
         stand_s: float = 2.0,
         release_s: float = 0.6,
         realtime: bool = True,
+        raw_log_dir: Path | str | None = None,
     ) -> None:
         if robot_ip is None or robot_port is None:
             raise BackendUnavailable(
@@ -105,6 +108,8 @@ class Go1Robot:
         self.release_s = release_s
         self._ended_s: float | None = None  # time.monotonic() when the last handshake ended
         self._realtime = realtime
+        self.raw_log_dir = None if raw_log_dir is None else Path(raw_log_dir)
+        self.raw_log_path: Path | None = None  # the raw log of the control process running
         self.control: ControlProcess | None = None
         self._prepared = False
         self.sit_attitude: tuple[float, float] | None = None
@@ -120,6 +125,9 @@ class Go1Robot:
         if self.control is not None and self.control.alive:
             return
         self.close()
+        if self.raw_log_dir is not None:
+            stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
+            self.raw_log_path = self.raw_log_dir / f"go1-raw-{stamp}.npy"
         config = ControlConfig(
             address=self.address,
             limits=self.limits,
@@ -129,6 +137,7 @@ class Go1Robot:
             local_port=self.local_port,
             encrypt_crc=self.encrypt_crc,
             realtime=self.realtime,
+            raw_log_path=None if self.raw_log_path is None else str(self.raw_log_path),
         )
         control = ControlProcess(config)
         try:

@@ -53,16 +53,17 @@ def emulator(*faults: str, hand: bool = True, journal: Path | None = None):
 GUARDS = GuardSettings(watchdog_s=1.0)
 
 
-def robot(port: int) -> Go1Robot:
+def robot(port: int, raw_log_dir: Path | None = None) -> Go1Robot:
     return Go1Robot(
         "127.0.0.1", port, local_host="127.0.0.1", poses=FAST, stand_s=1.5, guards=GUARDS,
         grasp=PROTOCOL.grasp, return_s=PROTOCOL.return_s, connect_timeout_s=5.0,
+        raw_log_dir=raw_log_dir,
     )  # fmt: skip
 
 
 @pytest.mark.slow
-def test_whole_handshake_over_udp() -> None:
-    with emulator() as (port, final), robot(port) as go1:
+def test_whole_handshake_over_udp(tmp_path) -> None:
+    with emulator() as (port, final), robot(port, raw_log_dir=tmp_path) as go1:
         assert isinstance(go1, Robot)
         go1.prepare()
         states: list[str] = []
@@ -81,6 +82,12 @@ def test_whole_handshake_over_udp() -> None:
     assert rec.meta["backend"] == "go1" and rec.meta["link"]["dropped"] == 0
     assert rec.meta["realtime"].startswith("control process: ")
     assert timing["ticks"] > 3000 and timing["round_trip_p50_us"] > 0
+    # the raw log: every tick of the loop, one numpy line
+    raw = np.load(go1.raw_log_path)
+    assert len(raw) >= timing["ticks"] and raw["cmd_mode"].shape == (len(raw), 12)
+    assert np.all(raw["cmd_mode"][-1] == 0)  # ended with damping (close)
+    shaking_rows = raw["cmd_kp"][:, 0] == 0  # FR in torque mode: the paw under the Cartesian PD
+    assert shaking_rows.sum() > 1000 and np.all(np.abs(raw["cmd_tau"][:, 2]) <= 35.55)
 
 
 @pytest.mark.slow
