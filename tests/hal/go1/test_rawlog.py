@@ -11,7 +11,7 @@ from quadshake_cli.hal.go1.wire import Imu, LowCmd, LowState, MotorCmd, MotorSta
 
 def state(tick: int) -> LowState:
     motors = tuple(
-        MotorState(0x0A, 0.01 * i + tick * 1e-3, 0.1, 0.5 * i, 0.0, 40) for i in range(12)
+        MotorState(0x0A, 0.01 * i + tick * 1e-3, 0.1, 0.0, 0.5 * i, 40) for i in range(12)
     )
     return LowState(motors=motors + (MotorState(),) * 8, imu=Imu(rpy=(0.0, -0.4, 0.0)), tick=tick)
 
