@@ -218,7 +218,12 @@ def kill_latency_ms(repeat: int) -> list[float]:
                 time.sleep(1.0)
             finally:
                 _stop(emu)
-            damped = [e for e in read_journal(journal) if e["damping"] and e["t_mono_s"] >= killed]
+            switches = read_journal(journal)
+            before = [e for e in switches if e["t_mono_s"] < killed]
+            if before and before[-1]["damping"]:
+                out.append(-1.0)  # already damping when killed (a guard had tripped)
+                continue
+            damped = [e for e in switches if e["damping"] and e["t_mono_s"] >= killed]
             out.append(1000 * (damped[0]["t_mono_s"] - killed) if damped else float("nan"))
     return out
 
@@ -377,11 +382,14 @@ def main(argv: list[str] | None = None) -> int:
         for line in sorted(set(lines)):
             print(f"  {line}")
         kills = kill_latency_ms(3 if args.quick else 10)
-        finite = sorted(k for k in kills if k == k)
+        finite = sorted(k for k in kills if k == k and k >= 0)
+        already = sum(1 for k in kills if k < 0)
+        never = sum(1 for k in kills if k != k)
         if finite:
             print(
                 f"session SIGKILLed → damping at the robot: median {finite[len(finite) // 2]:.1f} ms, "
-                f"max {finite[-1]:.1f} ms over {len(kills)} kills ({len(kills) - len(finite)} never)"
+                f"max {finite[-1]:.1f} ms over {len(finite)} kills ({already} already damping "
+                f"when killed, {never} never damped)"
             )
         else:
             print(f"session SIGKILLed → damping at the robot: never seen in {len(kills)} kills")

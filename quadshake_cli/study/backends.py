@@ -83,6 +83,7 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
             local_port=options.local_port or settings.local_port,
             local_host=settings.local_ip or "",
             raw_log_dir=options.raw_log_dir,
+            rate_hz=settings.rate_hz,
             limits=settings.limits,
             guards=settings.guards,
             encrypt_crc=settings.encrypt_crc,

@@ -13,6 +13,7 @@ State changes are reported to ``on_state`` from the caller's thread, never from 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import time
 from pathlib import Path
@@ -50,6 +51,7 @@ class Go1Robot:
     detector measures the free paw's nominal torques); realtime: let the control process ask for
     real-time scheduling (control_process.ask_realtime; never needed for safety).
     local_host: the interface to bind ("": the one the OS routes to the robot, never all).
+    rate_hz: the loop's rate, Hz (500 or 1000; None: the controller's), as network.rate_hz.
     raw_log_dir: a folder for the raw log of every LowCmd/LowState (rawlog.py), one
     ``go1-raw-<UTC time>.npy`` per connection (None: no raw log).
     """
@@ -73,6 +75,7 @@ class Go1Robot:
         release_s: float = 0.6,
         realtime: bool = True,
         raw_log_dir: Path | str | None = None,
+        rate_hz: float | None = None,
     ) -> None:
         if robot_ip is None or robot_port is None:
             raise BackendUnavailable(
@@ -87,6 +90,10 @@ class Go1Robot:
         from quadshake_cli.hal.sim.world import robots_dir
 
         self.controller = controller or ControllerSettings()
+        if rate_hz is not None:  # the robot's network rate (robots/go1.yaml network.rate_hz)
+            if float(rate_hz) not in (500.0, 1000.0):
+                raise BackendUnavailable(f"rate {rate_hz} Hz: the Go1 loop runs at 500 or 1000 Hz")
+            self.controller = dataclasses.replace(self.controller, rate_hz=float(rate_hz))
         self.grasp = grasp or GraspSettings()
         self.return_s = return_s
         self.grasp_timeout_s = grasp_timeout_s

@@ -135,3 +135,18 @@ def test_no_address_no_robot() -> None:
         with pytest.raises(BackendUnavailable, match="no LowState"):
             go1.prepare()
         go1.close()
+
+
+def test_the_network_rate_sets_the_loop_and_the_handshake_clock(tmp_path, monkeypatch) -> None:
+    """network.rate_hz reaches the control loop of a session (not only the bench)."""
+    from quadshake_cli.hal.go1.settings import BENCH_CONFIG_ENV
+    from quadshake_cli.study.backends import BackendOptions, robot_factory
+
+    bench = tmp_path / "bench.yaml"
+    bench.write_text("network:\n  rate_hz: 500  # Hz\n")
+    monkeypatch.setenv(BENCH_CONFIG_ENV, str(bench))
+    make = robot_factory(PROTOCOL, BackendOptions("go1", robot_ip="127.0.0.1", robot_port=9))
+    go1 = make()
+    assert go1.controller.rate_hz == 500.0 and go1.controller.dt_s == 0.002
+    with pytest.raises(BackendUnavailable, match="500 or 1000 Hz"):
+        Go1Robot("127.0.0.1", 9, rate_hz=750)
