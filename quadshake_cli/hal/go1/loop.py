@@ -205,6 +205,7 @@ class ControlLoop:
         sched = PeriodicScheduler(self.period_s, clock=self.clock)
         link, safety, stats = self.link, self.safety, self.stats
         last_tick: float | None = None
+        last_sent_at: float | None = None
         self.t0_s = self.clock()
         try:
             while self._running.is_set():
@@ -223,9 +224,11 @@ class ControlLoop:
                         safety.trip(f"control error: {type(exc).__name__}: {exc}")
                         wanted = damping_cmd()
                 sent_at = self.clock()
+                safety.check_sent(last_sent_at, sent_at)
                 sent = safety.command(wanted)
                 link.send(sent)
                 self.last_sent, self.last_tick_s = sent, tick
+                last_sent_at = sent_at
                 # wait for the answer (fresh state for the next tick, and the round trip)
                 budget = sched.next_s + self.period_s - sent_at - 2 * sched.spin_s
                 got = link.wait(min(self.reply_wait_s, budget))

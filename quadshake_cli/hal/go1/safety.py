@@ -418,7 +418,15 @@ class Safety:
     def on_state(self, state: LowState) -> str | None:
         """Account for one valid LowState; returns the fault reason if one (now) holds."""
         self.watchdog.feed()
-        self.last_state = state
+        previous, self.last_state = self.last_state, state
+        if previous is not None and state.tick != previous.tick:
+            gap_ms = (state.tick - previous.tick) & 0xFFFFFFFF
+            if self.guards.watchdog_s * 1000.0 < gap_ms < 0x80000000:  # (a reset is not a gap)
+                self.trip(
+                    f"robot tick jumped {gap_ms} ms between the states seen (> the "
+                    f"{1000 * self.guards.watchdog_s:g} ms watchdog): states were lost or this "
+                    "computer stalled"
+                )
         reason = self.tilt.check(state)
         if reason is None and self.position_armed and self.guards.position_margin_rad is not None:
             reason = position_protect(state, self.limits, self.guards.position_margin_rad)
@@ -437,6 +445,16 @@ class Safety:
                     break
         if reason is not None:
             self.trip(reason)
+        return self.fault
+
+    def check_sent(self, last_sent_s: float | None, now_s: float) -> str | None:
+        """Trip when no command went out for longer than the watchdog (the loop itself stalled);
+        last_sent_s / now_s on this layer's clock. The fault or None."""
+        if last_sent_s is not None and now_s - last_sent_s > self.guards.watchdog_s:
+            self.trip(
+                f"no command sent for {1000 * (now_s - last_sent_s):.0f} ms (the control loop "
+                "stalled)"
+            )
         return self.fault
 
     def check_link(self) -> str | None:

@@ -133,7 +133,8 @@ motors = st.builds(
 @settings(max_examples=150, deadline=None)
 @given(st.lists(motors, min_size=20, max_size=20))
 def test_no_packet_leaves_outside_the_limits(wanted: list[MotorCmd]) -> None:
-    safety = Safety(LIMITS, GuardSettings(), FakeClock())
+    # the soft start (tested below) would scale the first command: this is about the clamp
+    safety = Safety(SafetyLimits(soft_start_s=0.0), GuardSettings(), FakeClock())
     safety.on_state(state_with())
     sent = safety.command(LowCmd(motors=wanted))
     decoded = decode_low_cmd(encode_low_cmd(sent))  # what the robot would receive
@@ -362,3 +363,30 @@ def test_e_stop_and_battery_come_from_the_robot_settings() -> None:
 
     guards = load_go1_settings(bench_config="").guards
     assert guards.estop_buttons == ("L2", "B") and guards.battery_min_pct == 15
+
+
+def test_a_jump_of_the_robot_tick_trips_even_when_states_keep_arriving() -> None:
+    """A client that stalled reads the queued states late: they arrive 'now', but their ticks
+    show the robot went unseen for longer than the watchdog."""
+    from dataclasses import replace
+
+    clock = FakeClock()
+    safety = Safety(LIMITS, GuardSettings(watchdog_s=0.02), clock)
+    for tick in (100, 101, 102, 120):  # gaps of 1, 1, 18 ms: within 20 ms
+        safety.on_state(replace(state_with(), tick=tick))
+    assert safety.fault is None
+    safety.on_state(replace(state_with(), tick=145))  # 25 ms unseen
+    assert "robot tick jumped 25 ms" in safety.fault
+    wraps = Safety(LIMITS, GuardSettings(watchdog_s=0.02), clock)
+    wraps.on_state(replace(state_with(), tick=0xFFFFFFFE))
+    wraps.on_state(replace(state_with(), tick=3))  # the u32 wraps: a gap of 5 ms
+    wraps.on_state(replace(state_with(), tick=1))  # a reset (backwards): not a gap
+    assert wraps.fault is None
+
+
+def test_a_stalled_loop_trips_on_the_next_command() -> None:
+    clock = FakeClock()
+    safety = Safety(LIMITS, GuardSettings(watchdog_s=0.02), clock)
+    assert safety.check_sent(None, 5.0) is None  # nothing sent yet
+    assert safety.check_sent(1.000, 1.015) is None
+    assert "no command sent for 35 ms" in safety.check_sent(1.000, 1.035)
