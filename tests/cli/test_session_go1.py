@@ -18,18 +18,7 @@ import pytest
 import yaml
 from emulator_process import start_emulator, stop_emulator
 
-from quadshake_cli.hal.go1.emulator import (
-    Faults,
-    Go1Emulator,
-    HandTiming,
-    PyBulletPlant,
-    RecordingPlant,
-)
-from quadshake_cli.hal.go1.safety import damping_cmd
 from quadshake_cli.hal.go1.settings import BENCH_CONFIG_ENV
-from quadshake_cli.hal.go1.wire import MODE_DAMPING
-from quadshake_cli.study.protocol import load_protocol
-from quadshake_cli.study.responders import VirtualSubject
 
 ROOT = Path(__file__).resolve().parents[2]
 SHORT = ROOT / "tests" / "data" / "short.yaml"
@@ -132,31 +121,28 @@ def test_session_completes_with_loss_and_jitter(cli, tmp_path, bench_config) -> 
 def test_silence_damps_within_the_watchdog_and_saves_interrupted(
     cli, tmp_path, bench_config
 ) -> None:
+    from emulator_process import read_journal
+
     watchdog_s = 1.0  # as the other session tests: a stall before the silence must not trip it
     bench_config(watchdog_s)
     silence_after = 3000  # answers: 3 s in, while the robot sits down
-    hand = VirtualSubject(1, load_protocol(SHORT).ranges).hand  # as `--subject-seed 1`
-    timing = HandTiming(shake_s=1.0, ready_s=0.5)
-    plant = RecordingPlant(
-        PyBulletPlant(
-            hand,
-            np.random.default_rng(1),
-            cue_quiet_s=timing.cue_quiet_s,
-            hand_hold_s=timing.hand_hold_s,
-        )
-    )
-    faults = Faults(silence_after=silence_after)
-    with Go1Emulator(plant, "127.0.0.1", 0, faults).start() as emu:
-        r = session(cli, tmp_path, emu.address[1], SHORT)
-        answered = emu.stats.answered
+    journal = tmp_path / "journal.jsonl"
+    proc, port, _ = start_emulator(
+        "--subject-seed", "1", "--protocol", str(SHORT), "--shake-s", "1.0",
+        "--silence-after", str(silence_after), "--journal", str(journal),
+    )  # fmt: skip
+    try:
+        r = session(cli, tmp_path, port, SHORT)
+    finally:
+        code, final = stop_emulator(proc)
     assert r.code == 1
     assert r.err.strip().splitlines()[-1].startswith("quadshake: no valid LowState for")
-    assert answered == silence_after
-    after = plant.commands[silence_after:]
-    first_damping = next(i for i, c in enumerate(after) if c.motors[0].mode == MODE_DAMPING)
-    # at most one watchdog window of 1 kHz commands (plus the tick that notices) before damping
-    assert first_damping <= watchdog_s * 1000 + 2
-    assert all(c == damping_cmd() for c in after[first_damping:])
+    (silence,) = read_journal(journal, "silence")
+    assert silence["answered"] == silence_after
+    switches = read_journal(journal)
+    assert [e["damping"] for e in switches] == [True, False, True]  # one damping, at the end
+    # damping after one watchdog window of silence (a generous bound; the bench measures it)
+    assert watchdog_s - 0.05 <= switches[-1]["t_mono_s"] - silence["t_mono_s"] <= watchdog_s + 1.0
     summary, events = records(tmp_path)
     assert summary["status"] == "interrupted"
     reason = [e["reason"] for e in events if e["type"] == "interrupted"]
@@ -180,7 +166,7 @@ def test_sigterm_and_sighup_take_the_ctrl_c_path(tmp_path, sig: str, status: int
     bench = tmp_path / "bench.yaml"
     bench.write_text("network:\n  watchdog_s: 1.0  # s, a loaded machine stalls processes\n")
     proc, port, _ = start_emulator(
-        "--lockstep", "--subject-seed", "1", "--protocol", str(TINY), "--journal", str(journal)
+        "--subject-seed", "1", "--protocol", str(TINY), "--journal", str(journal)
     )
     sessions = tmp_path / "sessions"
     try:
