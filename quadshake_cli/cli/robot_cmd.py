@@ -206,7 +206,8 @@ def emulate_cmd(
         h, p_ = emulator.address
         env.message(
             f"go1 emulator on {h}:{p_}: {who}; faults: {', '.join(on) or 'none'}; "
-            f"{'lock-step' if lockstep else 'own 1 kHz clock'}; Ctrl-C to stop"
+            f"{'lock-step' if lockstep else 'own 1 kHz clock'}; Ctrl-C to stop "
+            f"({emulator.realtime})"
         )
 
     journal_file = None if journal is None else open(journal, "a", encoding="utf-8")  # noqa: SIM115

@@ -142,9 +142,13 @@ class HandshakeResult:
 # ------------------------------------------------------------------------ real-time scheduling
 
 
-def ask_realtime(enabled: bool = True, cpu: int | None = None) -> str:
+def ask_realtime(
+    enabled: bool = True, cpu: int | None = None, priority: int = FIFO_PRIORITY,
+    who: str = "control process",
+) -> str:  # fmt: skip
     """Ask the OS for what a 1 kHz loop likes; one line saying what was granted.
 
+    cpu: the CPU to pin to under SCHED_FIFO (None: the last one); priority: SCHED_FIFO's (1–99).
     Nothing here is needed for safety: a refusal is reported, never raised.
     """
     parts: list[str] = []
@@ -153,9 +157,9 @@ def ask_realtime(enabled: bool = True, cpu: int | None = None) -> str:
         parts.append("real-time not asked for")
     else:
         try:
-            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(FIFO_PRIORITY))
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
             fifo = True
-            parts.append(f"SCHED_FIFO {FIFO_PRIORITY}")
+            parts.append(f"SCHED_FIFO {priority}")
         except (AttributeError, PermissionError, OSError) as exc:
             parts.append(f"SCHED_FIFO refused ({type(exc).__name__})")
         parts.append("mlockall" if _mlockall() else "mlockall refused")
@@ -173,7 +177,7 @@ def ask_realtime(enabled: bool = True, cpu: int | None = None) -> str:
     gc.freeze()
     gc.disable()
     parts.append("gc frozen")
-    return "control process: " + ", ".join(parts)
+    return f"{who}: " + ", ".join(parts)
 
 
 def _mlockall() -> bool:

@@ -50,6 +50,7 @@ from quadshake_cli.hal.go1.wire import (
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8007
 MOTOR_TORQUE_NM: tuple[float, ...] = (23.7, 23.7, 35.55) * 4
+EMULATOR_PRIORITY = 40  # SCHED_FIFO priority the emulator asks for (the control process: 50)
 # reflected rotor inertia I·N² per joint (hip, thigh, calf), kg·m²: docs/specs/go1-model.md §4
 ROTOR_INERTIA_KGM2: tuple[float, float, float] = (0.0045, 0.0045, 0.0101)
 DAMPING_KD = (
@@ -205,6 +206,7 @@ class Go1Emulator:
         self.journal = journal  # a text file: one JSON line per damping on/off change
         self._damping: bool | None = None
         self._driven = False  # a first command other than damping arrived
+        self.realtime = ""  # what real-time scheduling the serving process got (run_emulator)
         self.faults = faults or Faults()
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.limits = limits or SafetyLimits()
@@ -689,8 +691,15 @@ def run_emulator(
         hand_hold_s=timing.hand_hold_s,
         motor=motor,
     )
+    if realtime:  # the robot's board is real-time: below the control process, on the first CPU
+        from quadshake_cli.hal.go1.control_process import ask_realtime
+
+        emulator_realtime = ask_realtime(True, cpu=0, priority=EMULATOR_PRIORITY, who="emulator")
+    else:
+        emulator_realtime = "emulator: lock-step, real-time not asked for"
     try:
         emulator = Go1Emulator(plant, host, port, faults, rng, journal=journal)
+        emulator.realtime = emulator_realtime
     except OSError:
         plant.close()
         raise
