@@ -345,15 +345,17 @@ class Go1Emulator:
                 timeout = max(0.0, min(timeout, self._pending[0][0] - now))
             readable, _, _ = select.select([sock], [], [], timeout)
             if readable:
-                while True:
-                    try:
-                        data, source = sock.recvfrom(4096)
-                    except (BlockingIOError, InterruptedError):
-                        break
-                    except OSError:
-                        break
+                for data, source in self._datagrams():
                     self.handle(data, source, clock())
             self._flush_due(clock())
+
+    def _datagrams(self):
+        """Every datagram waiting on the socket, (data, source), without blocking."""
+        while True:
+            try:
+                yield self._sock.recvfrom(4096)
+            except (BlockingIOError, InterruptedError, OSError):
+                return
 
     def serve_realtime(self, rate_hz: float = 1000.0, hold_s: float = 0.05) -> None:
         """Serve on the robot's own clock until ``stop()``: every 1/rate_hz s the plant advances
@@ -372,7 +374,6 @@ class Go1Emulator:
         from quadshake_cli.hal.go1.safety import damping_cmd
 
         self._running.set()
-        sock = self._sock
         sched = PeriodicScheduler(1.0 / rate_hz)
         passive = damping_cmd()
         last_cmd: LowCmd = passive
@@ -380,13 +381,7 @@ class Go1Emulator:
         while self._running.is_set():
             now = sched.wait_next()
             newest: tuple[LowCmd, tuple[str, int]] | None = None
-            while True:
-                try:
-                    data, source = sock.recvfrom(4096)
-                except (BlockingIOError, InterruptedError):
-                    break
-                except OSError:
-                    break
+            for data, source in self._datagrams():
                 cmd = self.accept(data)
                 if cmd is not None:
                     newest = (cmd, source)
