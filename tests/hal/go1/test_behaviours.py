@@ -1,0 +1,70 @@
+"""Behaviours of the control process: robot-time stepping, the gain ramp, no PD on stale states."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from quadshake_cli.hal.go1.behaviours import FROZEN_TICKS, Glide, PawBehaviour, RobotSteps
+from quadshake_cli.hal.go1.wire import LowState, MotorState
+from quadshake_cli.hal.recording import RecordingBuffer
+from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
+from quadshake_cli.handshake.state_machine import HandshakeStateMachine
+
+PAW_Q = (-0.1, 0.2, -1.97)
+P_NOM = (0.16, -0.08, -0.2)
+
+
+def state(tick: int, q=PAW_Q) -> LowState:
+    motors = tuple(MotorState(0x0A, q[i % 3], 0.0, 0.0, 1.0, 40) for i in range(12))
+    return LowState(motors=motors + (MotorState(),) * 8, tick=tick)
+
+
+def test_robot_steps_count_periods_of_robot_time() -> None:
+    steps = RobotSteps(0.001)
+    s = state(100)
+    assert steps(s) == 1  # the first state
+    assert steps(s) == 0  # the same state again: nothing new
+    assert steps(state(101)) == 1
+    assert steps(state(104)) == 3  # the robot advanced 3 ms between the states we saw
+    assert steps(state(0xFFFFFFFF - 0)) == 1 and steps.gaps == 1  # a jump we cannot use
+    assert steps(state(0)) == 1  # the u32 wraps by one ms
+    slow = RobotSteps(0.002)  # 500 Hz against a 1 kHz tick: a fraction is carried over
+    assert [slow(state(t)) for t in (10, 11, 12, 13, 14)] == [1, 0, 1, 0, 1]
+    frozen = RobotSteps(0.001)  # a robot whose tick does not count: arrival time after a while
+    counts = [frozen(state(7)) for _ in range(FROZEN_TICKS + 3)]
+    assert counts[0] == 1 and sum(counts[1 : FROZEN_TICKS + 1]) == 0 and counts[-1] == 1
+
+
+def test_glide_ramps_its_gains_before_it_moves() -> None:
+    glide = Glide(None, (0.0, 0.8, -1.6) * 4, duration_s=0.2, kp=100.0, kd=2.0, ramp_s=0.1)
+    first = glide(state(1, q=(0.0, 1.2, -2.7)), 0.0)
+    assert first.motors[1].kp == 0.0 and first.motors[1].q == pytest.approx(1.2)
+    half = glide(state(2, q=(0.0, 1.2, -2.7)), 0.05)
+    assert half.motors[1].kp == pytest.approx(50.0) and half.motors[1].kd == pytest.approx(1.0)
+    assert half.motors[1].q == pytest.approx(1.2)  # the target waits for the ramp
+    later = glide(state(3, q=(0.0, 1.2, -2.7)), 0.2)
+    assert later.motors[1].kp == 100.0 and 0.8 < later.motors[1].q < 1.2
+    assert not glide.done.is_set()
+    glide(state(4), 0.31)
+    assert glide.done.is_set()
+
+
+def test_the_handshake_advances_on_robot_time_and_repeats_on_stale_states() -> None:
+    controller = ControllerSettings()
+    handshake = Handshake(amplitude_cm=5.0, frequency_hz=2.0, stiffness=115.0, duration_s=1.0)
+    sm = HandshakeStateMachine(handshake, P_NOM, controller, GraspSettings(), 0.2)
+    buffer = RecordingBuffer(1000, 1000.0)
+    paw = PawBehaviour(controller, P_NOM, PAW_Q * 4, 100.0, 2.0, machine=sm, buffer=buffer)
+    s = state(500)
+    first = paw(s, 0.0)
+    assert paw(s, 0.001) is first  # no new state: the same command, nothing advanced
+    assert buffer.n == 1 and paw.steps == 1
+    paw(state(504), 0.002)  # 4 ms of robot time: 4 rows, 4 steps of the state machine
+    assert buffer.n == 5 and paw.steps == 5
+    rec = buffer.recording(None, {})
+    assert rec.t[-1] == pytest.approx(4 * controller.dt_s)
+    moved = paw(replace(state(505), motors=state(505, q=(-0.1, 0.25, -1.9)).motors), 0.003)
+    assert moved is not first and moved.motors[0].kp == 0.0  # torque mode, recomputed
