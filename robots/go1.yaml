@@ -17,6 +17,10 @@ limits:
   speed_radps: [30.1, 30.1, 20.06]       # rad/s
   kp_max: 200.0               # N·m/rad, largest joint Kp we ever send
   kd_max: 10.0                # N·m·s/rad, largest joint Kd we ever send
+  # No torque step when a joint leaves damping: its first command may ask for at most this
+  # torque (motor law on the measured state), rising linearly to torque_nm over soft_start_s.
+  first_torque_nm: 2.0        # N·m
+  soft_start_s: 0.5           # s
 
 network:
   # There is deliberately NO default robot address: give --robot-ip/--robot-port or a bench config.
@@ -41,6 +45,23 @@ network:
   # past the SDK's −2.721); joint targets are clamped to the limits from the first command.
   position_margin_rad: 0.087  # rad (5°, the SDK's default); null disables the guard
   overheat_c: 90              # °C, a motor this hot (or reporting mode 0x08) damps the legs
+  battery_min_pct: 15         # %, a lower battery charge during the session damps the legs
+  # The operator's e-stop on the remote, in low-level mode: these buttons held together damp the
+  # legs (Unitree's own damping combination; bits of LowState.wirelessRemote bytes 2–3).
+  estop_buttons: [L2, B]
+
+bench_bounds:
+  # What a bench config (QUADSHAKE_GO1_CONFIG / --bench-config) may set in network:, [min, max].
+  # Its limits: may only tighten the ones above (they are the robot's physical limits).
+  watchdog_s: [0.002, 1.0]            # s; 1 s is for a loaded laptop against the emulator
+  tilt_limit_deg: [1.0, 30.0]         # deg
+  power_factor: [1.0, 10.0]           # × 100 W (null disables the guard)
+  position_margin_rad: [0.0, 0.35]    # rad (null disables the guard)
+  overheat_c: [40, 90]                # °C
+  battery_min_pct: [5, 80]            # %
+  rate_hz: [500, 1000]                # Hz, exactly one of the two
+  first_torque_nm: [0.0, 5.0]         # N·m
+  soft_start_s: [0.0, 2.0]            # s
 
 poses:
   # The sitting pose is designed by inverse kinematics on a chosen base pose (hal/sim/posture.py), after the

@@ -18,18 +18,7 @@ import pytest
 import yaml
 from emulator_process import start_emulator, stop_emulator
 
-from quadshake_cli.hal.go1.emulator import (
-    Faults,
-    Go1Emulator,
-    HandTiming,
-    PyBulletPlant,
-    RecordingPlant,
-)
-from quadshake_cli.hal.go1.safety import damping_cmd
 from quadshake_cli.hal.go1.settings import BENCH_CONFIG_ENV
-from quadshake_cli.hal.go1.wire import MODE_DAMPING
-from quadshake_cli.study.protocol import load_protocol
-from quadshake_cli.study.responders import VirtualSubject
 
 ROOT = Path(__file__).resolve().parents[2]
 SHORT = ROOT / "tests" / "data" / "short.yaml"
@@ -124,7 +113,7 @@ def test_session_completes_with_loss_and_jitter(cli, tmp_path, bench_config) -> 
         (part.split()[1], int(part.split()[0]))
         for part in final.split(": ", 1)[1].strip().split(", ")
     )
-    assert counts["dropped"] > 0.15 * counts["commands"]  # 20 % of the answers never came
+    assert counts["dropped"] > 0.15 * (counts["answered"] + counts["dropped"])  # 20 % never came
     assert counts["rejected"] == 0 and counts["beyond"] == 0
 
 
@@ -132,32 +121,97 @@ def test_session_completes_with_loss_and_jitter(cli, tmp_path, bench_config) -> 
 def test_silence_damps_within_the_watchdog_and_saves_interrupted(
     cli, tmp_path, bench_config
 ) -> None:
+    from emulator_process import read_journal
+
     watchdog_s = 1.0  # as the other session tests: a stall before the silence must not trip it
     bench_config(watchdog_s)
     silence_after = 3000  # answers: 3 s in, while the robot sits down
-    hand = VirtualSubject(1, load_protocol(SHORT).ranges).hand  # as `--subject-seed 1`
-    timing = HandTiming(shake_s=1.0, ready_s=0.5)
-    plant = RecordingPlant(
-        PyBulletPlant(
-            hand,
-            np.random.default_rng(1),
-            cue_quiet_s=timing.cue_quiet_s,
-            hand_hold_s=timing.hand_hold_s,
-        )
-    )
-    faults = Faults(silence_after=silence_after)
-    with Go1Emulator(plant, "127.0.0.1", 0, faults).start() as emu:
-        r = session(cli, tmp_path, emu.address[1], SHORT)
-        answered = emu.stats.answered
+    journal = tmp_path / "journal.jsonl"
+    proc, port, _ = start_emulator(
+        "--subject-seed", "1", "--protocol", str(SHORT), "--shake-s", "1.0",
+        "--silence-after", str(silence_after), "--journal", str(journal),
+    )  # fmt: skip
+    try:
+        r = session(cli, tmp_path, port, SHORT)
+    finally:
+        code, final = stop_emulator(proc)
     assert r.code == 1
     assert r.err.strip().splitlines()[-1].startswith("quadshake: no valid LowState for")
-    assert answered == silence_after
-    after = plant.commands[silence_after:]
-    first_damping = next(i for i, c in enumerate(after) if c.motors[0].mode == MODE_DAMPING)
-    # at most one watchdog window of 1 kHz commands (plus the tick that notices) before damping
-    assert first_damping <= watchdog_s * 1000 + 2
-    assert all(c == damping_cmd() for c in after[first_damping:])
+    (silence,) = read_journal(journal, "silence")
+    assert silence["answered"] == silence_after
+    switches = read_journal(journal)
+    assert [e["damping"] for e in switches] == [True, False, True]  # one damping, at the end
+    # damping after one watchdog window of silence (a generous bound; the bench measures it)
+    assert watchdog_s - 0.05 <= switches[-1]["t_mono_s"] - silence["t_mono_s"] <= watchdog_s + 1.0
     summary, events = records(tmp_path)
     assert summary["status"] == "interrupted"
     reason = [e["reason"] for e in events if e["type"] == "interrupted"]
     assert len(reason) == 1 and "no valid LowState" in reason[0] and "damped" in reason[0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("sig", "status"), [("SIGTERM", 143), ("SIGHUP", 129)])
+def test_sigterm_and_sighup_take_the_ctrl_c_path(tmp_path, sig: str, status: int) -> None:
+    """A go1 session sent SIGTERM / SIGHUP mid-study: damping reaches the robot, the session
+    is saved as interrupted (resumable), and the exit status is 128 + the signal's number."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from emulator_process import read_journal
+
+    journal = tmp_path / "journal.jsonl"
+    bench = tmp_path / "bench.yaml"
+    bench.write_text("network:\n  watchdog_s: 1.0  # s, a loaded machine stalls processes\n")
+    proc, port, _ = start_emulator(
+        "--subject-seed", "1", "--protocol", str(TINY), "--journal", str(journal)
+    )
+    sessions = tmp_path / "sessions"
+    try:
+        run = subprocess.Popen(
+            [
+                sys.executable, "-m", "quadshake_cli", "session", "start", "--subject", "g1",
+                "--backend", "go1", "--robot-ip", "127.0.0.1", "--robot-port", str(port),
+                "--virtual-subject", "1", "--no-input", "--protocol", str(TINY),
+                "--sessions-dir", str(sessions), "--seed", "1855795074",
+            ],
+            cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+            env={**os.environ, "PYTHONPATH": str(ROOT), BENCH_CONFIG_ENV: str(bench)},
+        )  # fmt: skip
+        events_file = sessions / "g1" / "events.jsonl"
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and run.poll() is None:
+            if events_file.exists() and '"performed"' in events_file.read_text():
+                break
+            time.sleep(0.05)
+        assert run.poll() is None, run.stderr.read()
+        sent_s = time.monotonic()
+        run.send_signal(getattr(signal, sig))
+        _, err = run.communicate(timeout=60)
+    finally:
+        stop_emulator(proc)
+    assert run.returncode == status, err
+    assert err.strip().splitlines()[-1].endswith(f"({sig})")
+    summary, events = records(sessions)
+    assert summary["status"] == "interrupted"
+    assert [e["type"] for e in events].count("interrupted") == 1
+    switches = read_journal(journal)
+    assert switches[-1]["damping"] is True and switches[-1]["t_mono_s"] >= sent_s
+    assert any(not e["damping"] for e in switches if e["t_mono_s"] < sent_s)  # was active
+
+
+def test_the_cli_refuses_a_bad_bench_config_with_exit_3(cli, tmp_path, monkeypatch) -> None:
+    path = tmp_path / "bench.yaml"
+    path.write_text("network:\n  watchdog_s: fast\n")
+    monkeypatch.setenv(BENCH_CONFIG_ENV, str(path))
+    r = cli("robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", "9", "--seconds", "0.1")
+    assert r.code == 3, r.err
+    assert r.err.strip().count("\n") == 0 and "network.watchdog_s" in r.err
+
+
+@pytest.mark.parametrize("seconds", ["1e9", "0", "-1", "nan"])
+def test_robot_check_listens_a_bounded_time(cli, seconds: str) -> None:
+    r = cli("robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", "9", "--seconds", seconds)
+    assert r.code == 2 and "--seconds" in r.err and "at most 600" in r.err

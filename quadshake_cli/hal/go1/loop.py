@@ -135,7 +135,7 @@ class ControlLoop:
         safety: Safety,
         rate_hz: float = 1000.0,
         clock: Callable[[], float] = time.perf_counter,
-        reply_wait: float = 0.5,
+        reply_wait: float = 0.9,
         stats_capacity: int = 60_000,
     ) -> None:
         if float(rate_hz) not in RATES_HZ:
@@ -153,6 +153,10 @@ class ControlLoop:
         self.t0_s = 0.0
         self.error: BaseException | None = None
         self._old_switch: float | None = None
+        # the last tick, for a raw log: the command sent, its start (s), whether a state came
+        self.last_sent: LowCmd | None = None
+        self.last_tick_s = 0.0
+        self.last_new = False
 
     # -- control from other threads -------------------------------------------------------------
     def set_behaviour(self, behaviour: Behaviour | None) -> None:
@@ -169,7 +173,7 @@ class ControlLoop:
         self._running.set()
         self._old_switch = sys.getswitchinterval()
         sys.setswitchinterval(min(self._old_switch, _GIL_SWITCH_S))
-        self._thread = threading.Thread(target=self._run, name="go1-control-loop", daemon=True)
+        self._thread = threading.Thread(target=self.run, name="go1-control-loop", daemon=True)
         self._thread.start()
 
     def stop(self, damping_ticks: int = 20) -> None:
@@ -183,11 +187,25 @@ class ControlLoop:
             sys.setswitchinterval(self._old_switch)
             self._old_switch = None
 
-    # -- the thread -----------------------------------------------------------------------------
-    def _run(self) -> None:
+    def request_stop(self, damping_ticks: int = 20) -> None:
+        """Ask the loop to end after damping_ticks ticks of damping (from inside the loop too)."""
+        self._damping_tail = damping_ticks
+        self._running.clear()
+
+    # -- the loop ---------------------------------------------------------------------------------
+    def run(self, between: Callable[[], None] | None = None) -> None:
+        """Run the loop in the calling thread until ``stop()`` / ``request_stop()``.
+
+        between: called once per tick after the command went out and the answer was awaited
+        (the control process handles its channel there); an exception in it trips the safety
+        layer like a broken behaviour.
+        """
+        if threading.current_thread() is not self._thread:  # start() already set it
+            self._running.set()
         sched = PeriodicScheduler(self.period_s, clock=self.clock)
         link, safety, stats = self.link, self.safety, self.stats
         last_tick: float | None = None
+        last_sent_at: float | None = None
         self.t0_s = self.clock()
         try:
             while self._running.is_set():
@@ -206,10 +224,15 @@ class ControlLoop:
                         safety.trip(f"control error: {type(exc).__name__}: {exc}")
                         wanted = damping_cmd()
                 sent_at = self.clock()
-                link.send(safety.command(wanted))
+                safety.check_sent(last_sent_at, sent_at)
+                sent = safety.command(wanted)
+                link.send(sent)
+                self.last_sent, self.last_tick_s = sent, tick
+                last_sent_at = sent_at
                 # wait for the answer (fresh state for the next tick, and the round trip)
                 budget = sched.next_s + self.period_s - sent_at - 2 * sched.spin_s
                 got = link.wait(min(self.reply_wait_s, budget))
+                self.last_new = new is not None or got is not None
                 if got is not None:
                     safety.on_state(got)
                     rtt = self.clock() - sent_at
@@ -219,6 +242,12 @@ class ControlLoop:
                 stats.record(tick - last_tick if last_tick is not None else 0.0, rtt)
                 stats.missed = sched.missed
                 last_tick = tick
+                if between is not None:
+                    try:
+                        between()
+                    except Exception as exc:
+                        self.error = exc
+                        safety.trip(f"control process error: {type(exc).__name__}: {exc}")
         except BaseException as exc:  # pragma: no cover - last resort: damp and report
             self.error = exc
             safety.trip(f"control loop crashed: {type(exc).__name__}: {exc}")

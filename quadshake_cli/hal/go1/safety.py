@@ -54,7 +54,9 @@ class SafetyLimits:
     """Physical limits, per joint (hip, thigh, calf), identical for the four legs.
 
     joint_min_rad / joint_max_rad: SDK Safety limits, rad; torque_nm: N·m; speed_radps: rad/s;
-    kp_max: N·m/rad; kd_max: N·m·s/rad (the largest gains this backend ever sends).
+    kp_max: N·m/rad; kd_max: N·m·s/rad (the largest gains this backend ever sends);
+    first_torque_nm: N·m, the largest torque a joint may get in the first command after it was
+    enabled (from damping); soft_start_s: s over which that bound rises to torque_nm.
     """
 
     joint_min_rad: tuple[float, float, float] = (-1.047, -0.663, -2.721)
@@ -63,12 +65,15 @@ class SafetyLimits:
     speed_radps: tuple[float, float, float] = (30.1, 30.1, 20.06)
     kp_max: float = 200.0
     kd_max: float = 10.0
+    first_torque_nm: float = 2.0
+    soft_start_s: float = 0.5
 
     def __post_init__(self) -> None:
         for lo, hi in zip(self.joint_min_rad, self.joint_max_rad, strict=True):
             if not lo < hi:
                 raise ValueError(f"joint limits [{lo}, {hi}] rad are empty")
-        values = (*self.torque_nm, *self.speed_radps, self.kp_max, self.kd_max)
+        values = (*self.torque_nm, *self.speed_radps, self.kp_max, self.kd_max,
+                  self.first_torque_nm, self.soft_start_s)  # fmt: skip
         if not all(math.isfinite(v) and v >= 0 for v in values):
             raise ValueError("torque, speed and gain limits must be finite and ≥ 0")
 
@@ -79,7 +84,7 @@ class SafetyLimits:
         for key in ("joint_min_rad", "joint_max_rad", "torque_nm", "speed_radps"):
             if key in limits:
                 kw[key] = tuple(float(v) for v in limits[key])
-        for key in ("kp_max", "kd_max"):
+        for key in ("kp_max", "kd_max", "first_torque_nm", "soft_start_s"):
             if key in limits:
                 kw[key] = float(limits[key])
         return cls(**kw)
@@ -305,22 +310,53 @@ class Watchdog:
 # ------------------------------------------------------------------------------------ supervisor
 
 
+# the remote's buttons: bit i of the u16 at bytes 2–3 of LowState.wirelessRemote (little-endian;
+# Unitree's xKeySwitchUnion in unitree_legged_sdk's joystick.h)
+REMOTE_BUTTONS = (
+    "R1", "L1", "start", "select", "R2", "L2", "F1", "F2",
+    "A", "B", "X", "Y", "up", "right", "down", "left",
+)  # fmt: skip
+
+
+def remote_buttons(state: LowState) -> int:
+    """The remote's button bits in a LowState (0 when nothing is pressed or no remote)."""
+    raw = state.wireless_remote
+    return raw[2] | (raw[3] << 8) if len(raw) >= 4 else 0
+
+
+def button_mask(names) -> int:
+    """The bit mask of the named remote buttons (REMOTE_BUTTONS); ValueError for an unknown one."""
+    mask = 0
+    for name in names:
+        if name not in REMOTE_BUTTONS:
+            raise ValueError(f"unknown remote button {name!r}: one of {', '.join(REMOTE_BUTTONS)}")
+        mask |= 1 << REMOTE_BUTTONS.index(name)
+    return mask
+
+
 @dataclass(frozen=True)
 class GuardSettings:
     """watchdog_s: s without a valid LowState; tilt_limit_deg: deg from the reference attitude;
     power_factor: PowerProtect factor (limit factor × 100 W), None disables it;
-    position_margin_rad: PositionProtect margin, None disables it; overheat_c: °C."""
+    position_margin_rad: PositionProtect margin, None disables it; overheat_c: °C;
+    battery_min_pct: %, a lower state of charge damps the legs (a state reporting 0 % is taken
+    as "not reported"); estop_buttons: the remote's buttons (REMOTE_BUTTONS) that, held together,
+    damp the legs (empty: no remote e-stop)."""
 
     watchdog_s: float = 0.02
     tilt_limit_deg: float = 15.0
     power_factor: float | None = 2.0  # robots/go1.yaml explains the choice
     position_margin_rad: float | None = 0.087
     overheat_c: int = 90
+    battery_min_pct: int = 15
+    estop_buttons: tuple[str, ...] = ("L2", "B")
 
     @classmethod
     def from_mapping(cls, network: Mapping) -> GuardSettings:
         """From the ``network:`` section of robots/go1.yaml (watchdog_s, tilt_limit_deg, ...)."""
         kw = {k: network[k] for k in cls.__dataclass_fields__ if k in network}
+        if "estop_buttons" in kw:
+            kw["estop_buttons"] = tuple(kw["estop_buttons"] or ())
         return cls(**kw)
 
 
@@ -353,6 +389,14 @@ class Safety:
         self.fault: str | None = None
         self.position_armed = False
         self._damping = damping_cmd()
+        self._estop_mask = button_mask(guards.estop_buttons)
+        self.last_state: LowState | None = None
+        self.clock = clock
+        self._enabled_s: list[float | None] = [None] * N_JOINTS  # when each joint was enabled
+        ramp_s = max(1e-3, limits.soft_start_s)
+        self._soft_slope = tuple(
+            (limits.torque_nm[i % 3] - limits.first_torque_nm) / ramp_s for i in range(N_JOINTS)
+        )
 
     def arm_position_protect(self, armed: bool = True) -> None:
         """Check measured joints against their limits from the next state on (or stop)."""
@@ -374,11 +418,26 @@ class Safety:
     def on_state(self, state: LowState) -> str | None:
         """Account for one valid LowState; returns the fault reason if one (now) holds."""
         self.watchdog.feed()
+        previous, self.last_state = self.last_state, state
+        if previous is not None and state.tick != previous.tick:
+            gap_ms = (state.tick - previous.tick) & 0xFFFFFFFF
+            if self.guards.watchdog_s * 1000.0 < gap_ms < 0x80000000:  # (a reset is not a gap)
+                self.trip(
+                    f"robot tick jumped {gap_ms} ms between the states seen (> the "
+                    f"{1000 * self.guards.watchdog_s:g} ms watchdog): states were lost or this "
+                    "computer stalled"
+                )
         reason = self.tilt.check(state)
         if reason is None and self.position_armed and self.guards.position_margin_rad is not None:
             reason = position_protect(state, self.limits, self.guards.position_margin_rad)
         if reason is None and self.power is not None and not self.power.check(state):
             reason = f"power protection: {measured_power_w(state):.0f} W > {self.power.limit_w:g} W"
+        mask = self._estop_mask
+        if reason is None and mask and remote_buttons(state) & mask == mask:
+            reason = f"remote e-stop ({'+'.join(self.guards.estop_buttons)} held)"
+        soc = state.bms.soc
+        if reason is None and 0 < soc < self.guards.battery_min_pct:
+            reason = f"battery at {soc} % (below {self.guards.battery_min_pct} %): charge it"
         if reason is None:
             for name, m in zip(JOINT_NAMES, state.motors, strict=False):
                 if m.mode == MODE_OVERHEAT or m.temperature >= self.guards.overheat_c:
@@ -388,6 +447,16 @@ class Safety:
             self.trip(reason)
         return self.fault
 
+    def check_sent(self, last_sent_s: float | None, now_s: float) -> str | None:
+        """Trip when no command went out for longer than the watchdog (the loop itself stalled);
+        last_sent_s / now_s on this layer's clock. The fault or None."""
+        if last_sent_s is not None and now_s - last_sent_s > self.guards.watchdog_s:
+            self.trip(
+                f"no command sent for {1000 * (now_s - last_sent_s):.0f} ms (the control loop "
+                "stalled)"
+            )
+        return self.fault
+
     def check_link(self) -> str | None:
         """Trip when the watchdog expired after states had been flowing; the fault or None."""
         if self.watchdog.fed and self.watchdog.expired():
@@ -395,7 +464,42 @@ class Safety:
         return self.fault
 
     def command(self, wanted: LowCmd) -> LowCmd:
-        """The command to send for the controller's ``wanted`` one: clamped, or damping."""
+        """The command to send for the controller's ``wanted`` one: clamped, soft-started, or
+        damping."""
         if self.check_link() is not None or not self.watchdog.fed:
+            self._enabled_s = [None] * N_JOINTS
             return self._damping
-        return clamp_low_cmd(wanted, self.limits)
+        return self._soft_start(clamp_low_cmd(wanted, self.limits))
+
+    def _soft_start(self, cmd: LowCmd) -> LowCmd:
+        """No torque step when a joint is enabled: for soft_start_s after a joint leaves damping
+        its torque (the motor law on the measured state) stays within first_torque_nm plus a
+        linear rise to its limit; the command's tau, Kp and Kd are scaled down together when
+        it would exceed that (typically only the first tick of a glide that does not ramp)."""
+        enabled, state = self._enabled_s, self.last_state
+        now = self.clock()
+        soft_s = self.limits.soft_start_s
+        motors = None
+        for i in range(N_JOINTS):
+            m = cmd.motors[i]
+            if m.mode != MODE_SERVO:
+                enabled[i] = None
+                continue
+            if enabled[i] is None:
+                enabled[i] = now
+            since = now - enabled[i]
+            if since >= soft_s or state is None:
+                continue
+            allowed = self.limits.first_torque_nm + self._soft_slope[i] * since
+            s = state.motors[i]
+            tau = m.tau
+            if m.kp != 0.0 and m.q != POS_STOP_F:
+                tau += m.kp * (m.q - s.q)
+            if m.kd != 0.0:
+                tau += m.kd * ((0.0 if m.dq == VEL_STOP_F else m.dq) - s.dq)
+            if abs(tau) > allowed:
+                k = allowed / abs(tau)
+                if motors is None:
+                    motors = list(cmd.motors)
+                motors[i] = MotorCmd(m.mode, m.q, m.dq, m.tau * k, m.kp * k, m.kd * k)
+        return cmd if motors is None else LowCmd(motors)

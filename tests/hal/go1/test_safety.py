@@ -133,7 +133,8 @@ motors = st.builds(
 @settings(max_examples=150, deadline=None)
 @given(st.lists(motors, min_size=20, max_size=20))
 def test_no_packet_leaves_outside_the_limits(wanted: list[MotorCmd]) -> None:
-    safety = Safety(LIMITS, GuardSettings(), FakeClock())
+    # the soft start (tested below) would scale the first command: this is about the clamp
+    safety = Safety(SafetyLimits(soft_start_s=0.0), GuardSettings(), FakeClock())
     safety.on_state(state_with())
     sent = safety.command(LowCmd(motors=wanted))
     decoded = decode_low_cmd(encode_low_cmd(sent))  # what the robot would receive
@@ -203,7 +204,8 @@ def test_watchdog() -> None:
 
 def test_safety_supervisor_latches_and_damps() -> None:
     clock = FakeClock()
-    safety = Safety(LIMITS, GuardSettings(watchdog_s=0.02), clock)
+    no_soft_start = SafetyLimits(soft_start_s=0.0)  # the soft start is tested below
+    safety = Safety(no_soft_start, GuardSettings(watchdog_s=0.02), clock)
     wanted = LowCmd()
     wanted.motors[0] = MotorCmd(0x0A, 0.0, 0.0, 1.0, 20.0, 1.0)
     assert safety.command(wanted) == damping_cmd()  # no state yet: damping, but no fault
@@ -252,3 +254,139 @@ def test_power_guard_in_supervisor_and_trip_from_outside() -> None:
 def test_guard_settings_from_robot_settings() -> None:
     g = GuardSettings.from_mapping({"watchdog_s": 0.05, "tilt_limit_deg": 10.0, "rate_hz": 1000})
     assert g.watchdog_s == 0.05 and g.tilt_limit_deg == 10.0 and g.power_factor == 2.0
+
+
+def motor_law_nm(m: MotorCmd, s: MotorState) -> float:
+    """The torque (N·m) a motor applies for command m at measured state s (docs/specs §6)."""
+    tau = m.tau
+    if m.kp and m.q != POS_STOP_F:
+        tau += m.kp * (m.q - s.q)
+    if m.kd:
+        tau += m.kd * ((0.0 if m.dq == VEL_STOP_F else m.dq) - s.dq)
+    return tau
+
+
+def test_first_torque_after_enabling_each_joint_stays_within_the_bound() -> None:
+    """A lying robot (calves folded) asked to stand at once with full gains: without the soft
+    start the calves would get kp·Δq ≈ 100 N·m (clamped 35.55) in the first command."""
+    lying = (0.0, 1.2, -2.7) * 4
+    clock = FakeClock()
+    limits = SafetyLimits(first_torque_nm=2.0, soft_start_s=0.5)
+    safety = Safety(limits, GuardSettings(position_margin_rad=None), clock)
+    state = state_with(q=lying)
+    safety.on_state(state)
+    stand = LowCmd([MotorCmd(0x0A, q, 0.0, 0.0, 100.0, 2.0) for q in (0.0, 0.8, -1.6) * 4])
+    first = safety.command(stand)
+    torques = [motor_law_nm(first.motors[i], state.motors[i]) for i in range(12)]
+    assert max(abs(t) for t in torques) <= 2.0 + 1e-9
+    assert max(abs(t) for t in torques) > 1.9  # scaled to the bound, not zeroed
+    # the bound rises linearly: 0.25 s later half of the way to the calf's 35.55 N·m
+    clock.t = 0.25
+    safety.on_state(state)
+    half = safety.command(stand)
+    calf = abs(motor_law_nm(half.motors[2], state.motors[2]))
+    assert calf == pytest.approx(2.0 + 0.5 * (35.55 - 2.0), rel=1e-6)
+    clock.t = 0.51
+    safety.on_state(state)
+    assert safety.command(stand).motors[2] == clamp_low_cmd(stand, limits).motors[2]
+    # a joint that goes back to damping starts softly again when it is enabled once more
+    damped = LowCmd(list(stand.motors))
+    damped.motors[2] = MotorCmd(0x00)
+    safety.command(damped)
+    again = safety.command(stand)
+    assert abs(motor_law_nm(again.motors[2], state.motors[2])) <= 2.0 + 1e-9
+    assert again.motors[5] == clamp_low_cmd(stand, limits).motors[5]  # FL calf stayed enabled
+
+
+def test_first_torque_bound_comes_from_the_robot_settings() -> None:
+    from quadshake_cli.hal.go1.settings import load_go1_settings
+
+    limits = load_go1_settings(bench_config="").limits
+    assert limits.first_torque_nm == 2.0 and limits.soft_start_s == 0.5
+
+
+def with_remote(state: LowState, *buttons: str) -> LowState:
+    """state with the remote's buttons held (bits of wirelessRemote bytes 2–3)."""
+    from dataclasses import replace
+
+    from quadshake_cli.hal.go1.safety import button_mask
+
+    mask = button_mask(buttons)
+    raw = bytearray(40)
+    raw[2], raw[3] = mask & 0xFF, mask >> 8
+    return replace(state, wireless_remote=bytes(raw))
+
+
+def test_the_remote_e_stop_damps_only_with_all_its_buttons() -> None:
+    from quadshake_cli.hal.go1.safety import remote_buttons
+
+    assert remote_buttons(with_remote(state_with(), "L2", "B")) == (1 << 5) | (1 << 9)
+    for held, trips in ((("L2",), False), (("B",), False), (("A", "B"), False),
+                        (("L2", "B"), True), (("L2", "B", "up"), True)):  # fmt: skip
+        safety = Safety(LIMITS, GuardSettings(estop_buttons=("L2", "B")), FakeClock())
+        safety.on_state(with_remote(state_with(), *held))
+        assert (safety.fault is not None) is trips, held
+        if trips:
+            assert "remote e-stop (L2+B held)" in safety.fault
+            assert safety.command(LowCmd()) == damping_cmd()
+    quiet = Safety(LIMITS, GuardSettings(estop_buttons=()), FakeClock())
+    quiet.on_state(with_remote(state_with(), "L2", "B"))
+    assert quiet.fault is None  # no e-stop configured
+    with pytest.raises(ValueError, match="unknown remote button 'Z'"):
+        Safety(LIMITS, GuardSettings(estop_buttons=("Z",)), FakeClock())
+
+
+def test_a_low_battery_during_the_session_damps() -> None:
+    from dataclasses import replace
+
+    from quadshake_cli.hal.go1.wire import BmsState
+
+    for soc, trips in ((90, False), (15, False), (14, True), (0, False)):  # 0 %: not reported
+        safety = Safety(LIMITS, GuardSettings(battery_min_pct=15), FakeClock())
+        safety.on_state(replace(state_with(), bms=BmsState(soc=soc)))
+        assert (safety.fault is not None) is trips, soc
+    assert "battery at 14 % (below 15 %)" in safety_fault_for(14)
+
+
+def safety_fault_for(soc: int) -> str:
+    from dataclasses import replace
+
+    from quadshake_cli.hal.go1.wire import BmsState
+
+    safety = Safety(LIMITS, GuardSettings(battery_min_pct=15), FakeClock())
+    safety.on_state(replace(state_with(), bms=BmsState(soc=soc)))
+    return safety.fault or ""
+
+
+def test_e_stop_and_battery_come_from_the_robot_settings() -> None:
+    from quadshake_cli.hal.go1.settings import load_go1_settings
+
+    guards = load_go1_settings(bench_config="").guards
+    assert guards.estop_buttons == ("L2", "B") and guards.battery_min_pct == 15
+
+
+def test_a_jump_of_the_robot_tick_trips_even_when_states_keep_arriving() -> None:
+    """A client that stalled reads the queued states late: they arrive 'now', but their ticks
+    show the robot went unseen for longer than the watchdog."""
+    from dataclasses import replace
+
+    clock = FakeClock()
+    safety = Safety(LIMITS, GuardSettings(watchdog_s=0.02), clock)
+    for tick in (100, 101, 102, 120):  # gaps of 1, 1, 18 ms: within 20 ms
+        safety.on_state(replace(state_with(), tick=tick))
+    assert safety.fault is None
+    safety.on_state(replace(state_with(), tick=145))  # 25 ms unseen
+    assert "robot tick jumped 25 ms" in safety.fault
+    wraps = Safety(LIMITS, GuardSettings(watchdog_s=0.02), clock)
+    wraps.on_state(replace(state_with(), tick=0xFFFFFFFE))
+    wraps.on_state(replace(state_with(), tick=3))  # the u32 wraps: a gap of 5 ms
+    wraps.on_state(replace(state_with(), tick=1))  # a reset (backwards): not a gap
+    assert wraps.fault is None
+
+
+def test_a_stalled_loop_trips_on_the_next_command() -> None:
+    clock = FakeClock()
+    safety = Safety(LIMITS, GuardSettings(watchdog_s=0.02), clock)
+    assert safety.check_sent(None, 5.0) is None  # nothing sent yet
+    assert safety.check_sent(1.000, 1.015) is None
+    assert "no command sent for 35 ms" in safety.check_sent(1.000, 1.035)
