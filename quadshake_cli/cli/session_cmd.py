@@ -29,6 +29,13 @@ BENCH_CONFIG = typer.Option(
 )
 
 
+def _hold(ctx: typer.Context, env: Environment, lock) -> None:
+    """Hold a study.lock lock until the command ends (refused: exit 5); say if a stale one was
+    taken over."""
+    for note in ctx.with_resource(lock).notes:
+        env.message(f"note: {note}")
+
+
 def _ask_line(env: Environment, prompt: str) -> str:
     env.message(prompt)
     line = env.input_stream().readline()
@@ -150,14 +157,17 @@ def start(
     bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Run a new subject's session: training pairs, the optimized handshake, validation pairs."""
-    from quadshake_cli.study.backends import robot_factory
+    from quadshake_cli.study.backends import robot_factory, robot_name
+    from quadshake_cli.study.lock import backend_lock, subject_lock
     from quadshake_cli.study.protocol import load_protocol
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.runner import SessionRunner
 
     env = env_of(ctx)
     p = load_protocol(protocol)
-    records = SessionRecords(sessions_dir, subject).ensure_new()  # before any question is asked
+    records = SessionRecords(sessions_dir, subject)
+    _hold(ctx, env, subject_lock(sessions_dir, subject))  # one process per subject
+    records.ensure_new()  # before any question is asked
     seed = secrets.randbelow(2**31) if seed is None else seed
     responder = _responder(env, virtual_subject, no_input, p)
     hand = getattr(responder, "hand", None) if backend == "sim" else None
@@ -168,14 +178,23 @@ def start(
 
         hand = HandParams.sample(np.random.default_rng([seed, 0x4A1D]))
     options = _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_config)
-    make_robot = robot_factory(p, options)
+    make_robot = robot_factory(p, options)  # validates the backend before any record is written
+    _hold(ctx, env, backend_lock(options))  # one process per robot
     metadata = _metadata(env, group, age, operator, consent, no_input, virtual_subject is not None)
     if virtual_subject is not None:
         metadata["virtual_subject"] = responder.describe()
     runner = SessionRunner(records, make_robot, responder)
     runner.start(
-        p, seed=seed, backend=backend, metadata=metadata, simulated=backend == "sim", pilot=pilot
+        p,
+        seed=seed,
+        backend=backend,
+        metadata=metadata,
+        simulated=backend == "sim",
+        pilot=pilot,
+        robot=robot_name(options),
     )
+    for note in runner.notices:
+        env.message(f"note: {note}")
     env.message(f"subject {subject}: seed {seed}, records in {records.path}")
     _run(env, runner, records)
 
@@ -192,16 +211,23 @@ def resume(
     robot_ip: str = ROBOT_IP,
     robot_port: int = ROBOT_PORT,
     bench_config: Path = BENCH_CONFIG,
+    allow_setup_change: bool = typer.Option(
+        False,
+        "--allow-setup-change",
+        help="Resume with another backend, robot or responder (recorded, flagged in analyze).",
+    ),
 ) -> None:
     """Continue an interrupted session at its first unanswered trial (the robot is prepared again)."""
-    from quadshake_cli.study.backends import robot_factory
+    from quadshake_cli.study.backends import robot_factory, robot_name
+    from quadshake_cli.study.lock import backend_lock, subject_lock
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.runner import SessionRunner
 
     env = env_of(ctx)
     records = SessionRecords(sessions_dir, subject).require()
+    _hold(ctx, env, subject_lock(sessions_dir, subject))  # one process per subject
     runner = SessionRunner(records)
-    runner.resume(backend)  # reads the protocol snapshot the responder and robot are built from
+    runner.open()  # read only: the protocol snapshot the responder and robot are built from
     p = runner.protocol
     responder = _responder(env, virtual_subject, no_input, p)
     hand = getattr(responder, "hand", None) if backend == "sim" else None
@@ -212,12 +238,14 @@ def resume(
 
         hand = HandParams.sample(np.random.default_rng([runner.session.seed, 0x4A1D]))
     runner.responder = responder
-    runner.make_robot = robot_factory(
-        p,
-        _backend_options(
-            backend, gui, robot_ip, robot_port, hand, runner.session.seed, bench_config
-        ),
+    options = _backend_options(
+        backend, gui, robot_ip, robot_port, hand, runner.session.seed, bench_config
     )
+    runner.make_robot = robot_factory(p, options)  # validated before any record is written
+    _hold(ctx, env, backend_lock(options))  # one process per robot
+    runner.resume(backend, robot=robot_name(options), allow_change=allow_setup_change)
+    for note in runner.notices:
+        env.message(f"note: {note}")
     answered = sum(runner.session.summary()["answers"].values())
     env.message(f"subject {subject}: resuming after {answered} answers, records in {records.path}")
     _run(env, runner, records)
@@ -237,7 +265,7 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
     for column in ("subject", "status", "date", "backend", "pilot", "answers"):
         table.add_column(column)
     folders = (
-        sorted(p for p in Path(sessions_dir).iterdir() if p.is_dir())
+        sorted(p for p in Path(sessions_dir).iterdir() if p.is_dir() and p.name[:1] != ".")
         if Path(sessions_dir).is_dir()
         else []
     )

@@ -42,8 +42,50 @@ def robot_address(options: BackendOptions) -> tuple[str | None, int | None]:
     return ip, port
 
 
+def check_address(ip: object, port: object) -> tuple[str, int]:
+    """The robot's address if it can name one robot: a unicast IPv4/IPv6 address or a host name,
+    and a port in 1–65535. Else BackendUnavailable naming what is wrong (exit 4)."""
+    import ipaddress
+
+    if isinstance(port, bool) or not isinstance(port, int) or not 1 <= port <= 65535:
+        raise BackendUnavailable(
+            f"robot port {port!r} is not a UDP port; give --robot-port 1–65535 "
+            "(the Go1's low-level port is 8007)"
+        )
+    if not isinstance(ip, str) or not ip.strip():
+        raise BackendUnavailable(
+            f"robot address {ip!r} is empty; give --robot-ip, e.g. 127.0.0.1 for the emulator"
+        )
+    try:
+        address = ipaddress.ip_address(ip)
+    except ValueError:
+        if not all(part and (part.isalnum() or "-" in part) for part in ip.split(".")):
+            raise BackendUnavailable(
+                f"robot address {ip!r} is neither an IP address nor a host name; give --robot-ip"
+            ) from None
+        return ip, port
+    if address.is_unspecified or address.is_multicast or str(address) == "255.255.255.255":
+        raise BackendUnavailable(
+            f"robot address {ip} names no single robot (unspecified, broadcast or multicast); "
+            "give the robot's own address with --robot-ip"
+        )
+    return ip, port
+
+
+def robot_name(options: BackendOptions) -> str:
+    """How the records name the robot: "sim", or the Go1's "IP:PORT" (validated)."""
+    if options.backend != "go1":
+        return "sim"
+    ip, port = check_address(*robot_address(options))
+    return f"{ip}:{port}"
+
+
 def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], Robot]:
-    """A function that builds the Robot (called when the session starts to move)."""
+    """A function that builds the Robot (called when the session starts to move).
+
+    Everything that can be checked without moving is checked here, before any record is written:
+    the backend's name, the Go1's address (check_address) and its settings (robots/go1.yaml and the
+    bench config: ConfigError, exit 3)."""
     if options.backend not in BACKENDS:
         raise BackendUnavailable(
             f"unknown backend {options.backend!r}; choose one of {', '.join(BACKENDS)}"
@@ -55,6 +97,12 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
             "--bench-config naming it (there is no default address; for the emulator: "
             "--robot-ip 127.0.0.1 --robot-port 8007)"
         )
+    settings = None
+    if options.backend == "go1":
+        from quadshake_cli.hal.go1.settings import load_go1_settings
+
+        ip, port = check_address(ip, port)
+        settings = load_go1_settings(bench_config=options.bench_config)
 
     def make() -> Robot:
         if options.backend == "sim":
@@ -73,9 +121,7 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
                 restore_between=True,
             )
         from quadshake_cli.hal.go1.robot import Go1Robot
-        from quadshake_cli.hal.go1.settings import load_go1_settings
 
-        settings = load_go1_settings(bench_config=options.bench_config)
         return Go1Robot(
             robot_ip=ip,
             robot_port=port,

@@ -21,7 +21,26 @@ class SessionExists(StudyError):
     exit_code = 5
 
 
+class ResourceLocked(StudyError):
+    """Another process holds the subject's records or the robot (study/lock.py)."""
+
+    exit_code = 5
+
+
 class SessionNotFound(StudyError):
+    exit_code = 1
+
+
+class ResumeMismatch(StudyError):
+    """A resume with another backend, robot or responder than the session started with."""
+
+    exit_code = 2
+
+
+class RecordsUnwritable(StudyError):
+    """The records cannot be written (permissions, a full disk, a file where a folder should be);
+    nothing was changed."""
+
     exit_code = 1
 
 

@@ -6,19 +6,31 @@
 A crash at any instant leaves loadable records; an existing subject is never overwritten.
 
 For crash tests, QUADSHAKE_CRASH_AT=POINT[:N] kills the process with SIGKILL at the N-th time a
-named point is reached (points: event, csv, yaml); it is read only where records are written.
+named point is reached (points: event, csv, yaml, create); it is read only where records are
+written.
 """
 
 from __future__ import annotations
 
+import contextlib
+import datetime as _dt
+import errno
+import hashlib
 import json
 import os
+import shutil
 import signal
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from quadshake_cli.study.errors import CorruptRecords, SessionExists, SessionNotFound
+from quadshake_cli.study.errors import (
+    CorruptRecords,
+    RecordsUnwritable,
+    SessionExists,
+    SessionNotFound,
+    StudyError,
+)
 from quadshake_cli.study.subject import validate_subject_id
 
 SESSION_FILE = "session.yaml"
@@ -66,13 +78,26 @@ def atomic_write_text(path: Path, text: str, crash: CrashPoints | None = None) -
 
 
 class SessionRecords:
-    """The folder sessions_dir/<subject>/ and everything in it."""
+    """The folder sessions_dir/<subject>/ and everything in it.
+
+    log_count / log_sha256: the number of complete events in events.jsonl and the SHA-256 of those
+    lines, as last read or written by this object; every summary carries them (``events_log``) so
+    that a summary that disagrees with the log is recognised and rebuilt from it.
+    notes: one-line notes for the operator (a torn tail moved aside, a stale folder set aside).
+    """
 
     def __init__(self, sessions_dir: Path, subject: str) -> None:
         self.subject = validate_subject_id(subject)
         self.root = Path(sessions_dir)
         self.path = self.root / self.subject
         self.crash = CrashPoints(os.environ.get("QUADSHAKE_CRASH_AT"))
+        self.log_count = 0
+        self._digest = hashlib.sha256()
+        self.notes: list[str] = []
+
+    @property
+    def log_sha256(self) -> str:
+        return self._digest.hexdigest()
 
     # --- creation and opening ---------------------------------------------------------------
     def _exists(self) -> SessionExists:
@@ -83,73 +108,207 @@ class SessionRecords:
         )
 
     def ensure_new(self) -> SessionRecords:
-        """Refuse (SessionExists) early if the subject already has a folder."""
-        if self.path.exists():
+        """Refuse (SessionExists) early if the subject already has records that `start` may not
+        reuse (see `reusable`)."""
+        if self.path.exists() and not self.reusable():
             raise self._exists()
         return self
 
-    def create(self) -> SessionRecords:
-        """Make the subject's folder; refuse (SessionExists) if it is already there."""
-        self.root.mkdir(parents=True, exist_ok=True)
+    def reusable(self) -> bool:
+        """True if the folder holds no handshake CSV and its events (if any) are a 'started' with
+        neither a performed handshake nor an answer: a start refused or killed before its first
+        handshake, or a half-made folder of an older version. `start` sets it aside."""
+        if not self.path.is_dir() or self.path.is_symlink():
+            return False
+        if any((self.path / HANDSHAKES_DIR).glob("*.csv")):
+            return False
+        if not (self.path / EVENTS_FILE).exists():
+            return True
         try:
-            self.path.mkdir()
-        except FileExistsError:
-            raise self._exists() from None
-        (self.path / HANDSHAKES_DIR).mkdir()
-        _fsync_dir(self.root)
+            events = self.events()
+        except StudyError:
+            return False  # unreadable records are never touched
+        kinds = {e["type"] for e in events}
+        return (
+            bool(events)
+            and events[0]["type"] == "started"
+            and not kinds & {"performed", "answered"}
+        )
+
+    def create(self, first_event: dict[str, Any]) -> SessionRecords:
+        """Make the subject's folder with its first event, atomically: built aside as
+        .<subject>.new-<pid>, then renamed into place. Refuses (SessionExists) if the subject
+        has records; a reusable folder (no handshake, no answer) is first set aside as
+        .<subject>.unused-<time> (kept, hidden). Raises RecordsUnwritable with nothing changed
+        if the sessions folder cannot be written. Hold the subject's lock while calling it."""
+        if self.path.exists() or self.path.is_symlink():
+            if not self.reusable():
+                raise self._exists()
+            aside = self.root / f".{self.subject}.unused-{_stamp()}"
+            os.rename(self.path, aside)
+            self.notes.append(
+                f"subject {self.subject} had records without any handshake (a refused or killed "
+                f"start); they were set aside as {aside.name}"
+            )
+        staging = self.root / f".{self.subject}.new-{os.getpid()}"
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+            if staging.exists():
+                shutil.rmtree(staging)
+            staging.mkdir()
+            (staging / HANDSHAKES_DIR).mkdir()
+            line = _line(first_event)
+            with open(staging / EVENTS_FILE, "wb") as fh:
+                fh.write(line)
+                fh.flush()
+                os.fsync(fh.fileno())
+            _fsync_dir(staging)
+            self.crash.reach("create")
+            os.rename(staging, self.path)
+            _fsync_dir(self.root)
+        except OSError as exc:
+            shutil.rmtree(staging, ignore_errors=True)
+            raise _unwritable(self.root, exc) from None
+        self._digest = hashlib.sha256(line)
+        self.log_count = 1
         return self
 
     def require(self) -> SessionRecords:
-        if not (self.path / EVENTS_FILE).is_file():
+        if not (self.path / EVENTS_FILE).exists():
             raise SessionNotFound(
                 f"no session for subject {self.subject} in {self.root} "
                 f"(start one with `quadshake session start --subject {self.subject}`)"
             )
+        if not (self.path / EVENTS_FILE).is_file():
+            raise CorruptRecords(
+                f"{self.path / EVENTS_FILE} is not a file; the records were left untouched"
+            )
         return self
 
     # --- events -----------------------------------------------------------------------------
+    def seal_tail(self) -> None:
+        """Make events.jsonl end on a complete line before anything is appended: a complete last
+        event missing its newline gets it; a torn tail (a crash or a full disk mid-write) is
+        moved to events.jsonl.torn-<time> and noted. Never glues an event onto a partial line."""
+        path = self.path / EVENTS_FILE
+        try:
+            data = path.read_bytes()
+        except FileNotFoundError:
+            return
+        if not data or data.endswith(b"\n"):
+            return
+        cut = data.rfind(b"\n") + 1
+        tail = data[cut:]
+        try:
+            complete = isinstance(json.loads(tail.decode("utf-8")), dict)
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            complete = False
+        try:
+            if complete:
+                with open(path, "ab") as fh:
+                    fh.write(b"\n")
+                    fh.flush()
+                    os.fsync(fh.fileno())
+                return
+            side = path.with_name(f"{EVENTS_FILE}.torn-{_stamp()}")
+            with open(side, "wb") as fh:
+                fh.write(tail)
+                fh.flush()
+                os.fsync(fh.fileno())
+            with open(path, "r+b") as fh:
+                fh.truncate(cut)
+                fh.flush()
+                os.fsync(fh.fileno())
+            _fsync_dir(self.path)
+        except OSError as exc:
+            raise _unwritable(self.path, exc) from None
+        self.notes.append(
+            f"{path.name} ended in a torn line ({len(tail)} bytes, a crash or a full disk "
+            f"mid-write); it was moved to {side.name} and the session continues from the last "
+            "complete event"
+        )
+
     def append(self, event: dict[str, Any]) -> None:
-        """Append one event as a JSON line, flushed and fsync'd before returning."""
-        line = json.dumps(event, separators=(",", ":"), default=_jsonable) + "\n"
-        with open(self.path / EVENTS_FILE, "a", encoding="utf-8") as fh:
-            fh.write(line)
-            fh.flush()
-            os.fsync(fh.fileno())
+        """Append one event as a JSON line, flushed and fsync'd before returning. If the write
+        fails (a full disk), the log is cut back to its last complete line and RecordsUnwritable
+        is raised: no partial line is left for the next event to be glued onto."""
+        line = _line(event)
+        path = self.path / EVENTS_FILE
+        try:
+            fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CLOEXEC)
+        except OSError as exc:
+            raise _unwritable(self.path, exc) from None
+        try:
+            size = os.fstat(fd).st_size
+            try:
+                written = 0
+                while written < len(line):
+                    written += os.write(fd, line[written:])
+                os.fsync(fd)
+            except OSError as exc:
+                with contextlib.suppress(OSError):
+                    os.ftruncate(fd, size)
+                    os.fsync(fd)
+                raise _unwritable(self.path, exc) from None
+        finally:
+            os.close(fd)
+        self._digest.update(line)
+        self.log_count += 1
         self.crash.reach("event")
 
     def events(self) -> list[dict[str, Any]]:
-        """Every complete event; a torn last line (a crash mid-write) is ignored."""
+        """Every complete event; a torn last line (a crash mid-write) is ignored. Sets log_count
+        and log_sha256 to those of the complete lines."""
         return list(self._iter_events())
 
     def _iter_events(self) -> Iterator[dict[str, Any]]:
         path = self.path / EVENTS_FILE
+        self._digest, self.log_count = hashlib.sha256(), 0
         try:
-            text = path.read_text(encoding="utf-8")
+            data = path.read_bytes()
         except FileNotFoundError:
             return
-        lines = text.split("\n")
-        for number, line in enumerate(lines, 1):
-            if not line.strip():
+        except OSError as exc:
+            raise CorruptRecords(
+                f"{path} cannot be read ({exc.strerror}); the records were left untouched"
+            ) from None
+        lines = data.split(b"\n")
+        for number, raw in enumerate(lines, 1):
+            last = number == len(lines)
+            if last and raw and not raw.endswith(b"}"):  # the unterminated line of a crash
+                return
+            if not raw.strip():
                 continue
             try:
-                event = json.loads(line)
+                event = json.loads(raw.decode("utf-8"))
+            except UnicodeDecodeError:
+                raise CorruptRecords(
+                    f"{path}: line {number} is not UTF-8 text; the records were left untouched"
+                ) from None
             except json.JSONDecodeError:
-                if number == len(lines):  # the unterminated last line of a crash
+                if last:
                     return
                 raise CorruptRecords(
                     f"{path}: line {number} is not valid JSON; the records were left untouched"
                 ) from None
-            if not isinstance(event, dict) or "type" not in event:
+            if not isinstance(event, dict) or not isinstance(event.get("type"), str):
                 raise CorruptRecords(f"{path}: line {number} is not an event; left untouched")
+            self._digest.update(raw + b"\n")
+            self.log_count += 1
             yield event
 
     # --- the summary ------------------------------------------------------------------------
     def write_summary(self, summary: dict[str, Any]) -> None:
+        """Rewrite session.yaml atomically, stamped with the event log it summarises."""
         import yaml
 
+        summary = {**summary, "events_log": {"count": self.log_count, "sha256": self.log_sha256}}
         dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml when present: 10× faster
         text = yaml.dump(summary, Dumper=dumper, sort_keys=False, allow_unicode=True, width=100)
-        atomic_write_text(self.path / SESSION_FILE, text, self.crash)
+        try:
+            atomic_write_text(self.path / SESSION_FILE, text, self.crash)
+        except OSError as exc:
+            raise _unwritable(self.path, exc) from None
 
     def read_summary(self) -> dict[str, Any]:
         import yaml
@@ -160,10 +319,14 @@ class SessionRecords:
             data = yaml.load(path.read_text(encoding="utf-8"), Loader=loader)
         except FileNotFoundError:
             raise SessionNotFound(f"{path} does not exist") from None
-        except yaml.YAMLError:
+        except (yaml.YAMLError, UnicodeDecodeError, RecursionError, ValueError):
             raise CorruptRecords(
                 f"{path} is not valid YAML; it was left untouched "
                 "(events.jsonl is the source of truth: `session resume` rebuilds from it)"
+            ) from None
+        except OSError as exc:
+            raise CorruptRecords(
+                f"{path} cannot be read ({exc.strerror}); it was left untouched"
             ) from None
         if not isinstance(data, dict) or "subject" not in data:
             raise CorruptRecords(f"{path} is not a session summary; it was left untouched")
@@ -174,6 +337,23 @@ class SessionRecords:
         a crash before the first summary; it is rebuilt from the events)."""
         if (self.path / SESSION_FILE).exists():
             self.read_summary()
+
+    def summary_disagreement(self) -> str | None:
+        """Why session.yaml does not summarise the current event log (None if it does). Call
+        after events(). A summary without the ``events_log`` stamp is judged by its count only."""
+        if not (self.path / SESSION_FILE).exists():
+            return "session.yaml is missing"
+        stamp = self.read_summary().get("events_log")
+        if not isinstance(stamp, dict):
+            return "session.yaml carries no events_log stamp"
+        if stamp.get("count") != self.log_count:
+            return (
+                f"session.yaml summarises {stamp.get('count')} events, "
+                f"events.jsonl holds {self.log_count}"
+            )
+        if stamp.get("sha256") != self.log_sha256:
+            return "session.yaml was made from other events than events.jsonl holds"
+        return None
 
     # --- handshakes -------------------------------------------------------------------------
     def handshake_path(self, name: str) -> Path:
@@ -195,6 +375,28 @@ class SessionRecords:
 
     def relative(self, path: Path) -> str:
         return str(Path(path).relative_to(self.path))
+
+
+def _line(event: dict[str, Any]) -> bytes:
+    return (json.dumps(event, separators=(",", ":"), default=_jsonable) + "\n").encode("utf-8")
+
+
+def _stamp() -> str:
+    """A UTC time for file names: 20261217T051502.123Z."""
+    now = _dt.datetime.now(_dt.UTC)
+    return f"{now:%Y%m%dT%H%M%S}.{now.microsecond // 1000:03d}Z"
+
+
+def _unwritable(where: Path, exc: OSError) -> RecordsUnwritable:
+    reason = exc.strerror or type(exc).__name__
+    fix = (
+        "free some space and run the command again"
+        if exc.errno == errno.ENOSPC
+        else "choose a writable --sessions-dir"
+    )
+    return RecordsUnwritable(
+        f"cannot write the records in {where} ({reason}); nothing was changed; {fix}"
+    )
 
 
 def _jsonable(value: Any) -> Any:

@@ -18,7 +18,7 @@ from quadshake_cli import __version__
 from quadshake_cli.hal.robot import GraspTimeout, Robot
 from quadshake_cli.handshake.params import Handshake
 from quadshake_cli.study.candidates import make_candidates, validation_alternatives
-from quadshake_cli.study.errors import InterruptedSession
+from quadshake_cli.study.errors import InterruptedSession, ResumeMismatch, StudyError
 from quadshake_cli.study.learner import StudyLearner
 from quadshake_cli.study.protocol import Protocol as StudyProtocol
 from quadshake_cli.study.protocol import protocol_from_mapping
@@ -27,6 +27,7 @@ from quadshake_cli.study.responders import (
     COMMAND_KEYS,
     PAIR_KEYS,
     RATING_KEYS,
+    KeyboardResponder,
     Question,
     Responder,
     VirtualSubject,
@@ -35,6 +36,7 @@ from quadshake_cli.study.session import (
     OPTIMIZED_ID,
     Session,
     Trial,
+    handshake_from,
     training_id,
     validation_id,
 )
@@ -45,6 +47,15 @@ SEED_CANDIDATES, SEED_ORDER, SEED_VALIDATION = 1, 2, 3
 
 def now() -> str:
     return _dt.datetime.now(_dt.UTC).isoformat(timespec="milliseconds")
+
+
+def responder_identity(responder: Responder | None) -> str:
+    """Who answers, as recorded: "keyboard", "virtual subject SEED" (or the class name)."""
+    if isinstance(responder, VirtualSubject):
+        return f"virtual subject {responder.seed}"
+    if isinstance(responder, KeyboardResponder):
+        return "keyboard"
+    return type(responder).__name__ if responder is not None else "none"
 
 
 @dataclass
@@ -103,6 +114,8 @@ class SessionRunner:
         self.protocol: StudyProtocol | None = None
         self.learner: StudyLearner | None = None
         self.status: Status | None = None
+        #: one-line notes for the operator: repairs made on resume, stale folders set aside
+        self.notices: list[str] = []
 
     # --- creating and loading ---------------------------------------------------------------
     def start(
@@ -113,12 +126,20 @@ class SessionRunner:
         metadata: dict[str, Any],
         simulated: bool,
         pilot: bool = False,
+        robot: str | None = None,
     ) -> None:
-        """Create the subject's records (refusing an existing subject) and record the start."""
-        self.records.create()
+        """Create the subject's records (refusing an existing subject) and record the start.
+
+        robot: "IP:PORT" of a Go1 (None: "sim" on the simulator). The folder appears complete
+        with its first event or not at all (SessionRecords.create)."""
         rng = np.random.default_rng([seed, SEED_CANDIDATES])
         candidates = make_candidates(protocol, rng)
-        self.records.append(
+        setup = {
+            "backend": backend,
+            "robot": robot or ("sim" if backend == "sim" else None),
+            "responder": responder_identity(self.responder),
+        }
+        self.records.create(
             {
                 "type": "started",
                 "t": now(),
@@ -128,6 +149,7 @@ class SessionRunner:
                 "pilot": bool(getattr(self.responder, "pilot", False) or pilot),
                 "simulated": simulated,
                 "responder": type(self.responder).__name__ if self.responder else "none",
+                "setup": setup,
                 "tool_version": __version__,
                 "metadata": metadata,
                 "protocol_sha256": protocol.sha256,
@@ -135,22 +157,80 @@ class SessionRunner:
                 "candidates": [c.as_dict() for c in candidates],
             }
         )
+        self.notices.extend(self.records.notes)
         self._load()
+        self.records.write_summary(self.session.summary())
 
-    def resume(self, backend: str) -> None:
-        """Continue a session from its events; its protocol is the snapshot taken at the start."""
+    def open(self) -> None:
+        """Read a session's records without changing them (before anything is validated): the
+        session, its protocol snapshot, and notices of what a resume will repair."""
         self.records.require()
         self.records.check_summary()  # a corrupted summary stops here, untouched
         self._load()
         assert self.session is not None
-        if self.session.status == "complete":
-            from quadshake_cli.study.errors import StudyError
+        why = self.records.summary_disagreement()
+        if why is not None:
+            self.notices.append(f"{why}; session.yaml is rebuilt from events.jsonl")
 
+    def resume(self, backend: str, robot: str | None = None, allow_change: bool = False) -> None:
+        """Continue a session from its events; its protocol is the snapshot taken at the start.
+
+        robot: "IP:PORT" of a Go1 (None: "sim" on the simulator). A backend, robot or responder
+        (self.responder, if set) other than the session's is refused (ResumeMismatch) unless
+        allow_change; then the change is recorded in the 'resumed' event and the summary.
+        Refusals change nothing; the first write seals a torn tail of the log (seal_tail)."""
+        if self.session is None:
+            self.open()
+        assert self.session is not None
+        if self.session.status == "complete":
+            if self.records.summary_disagreement() is not None:
+                self.records.write_summary(self.session.summary())  # a crash after 'completed'
             raise StudyError(
                 f"subject {self.records.subject} is already complete; nothing to resume"
             )
-        self.records.append({"type": "resumed", "t": now(), "backend": backend})
-        self._load()
+        setup = {
+            "backend": backend,
+            "robot": robot or ("sim" if backend == "sim" else None),
+            "responder": responder_identity(self.responder) if self.responder else None,
+        }
+        current = self.session.setup
+        changes = {
+            key: [current.get(key), value]
+            for key, value in setup.items()
+            if value is not None and current.get(key) is not None and current[key] != value
+        }
+        if changes and not allow_change:
+            said = "; ".join(f"{k} {old} → {new}" for k, (old, new) in changes.items())
+            raise ResumeMismatch(
+                f"subject {self.records.subject} was run with another setup ({said}); resume "
+                "with the same backend, robot and responder, or give --allow-setup-change "
+                "(the change is recorded and flagged in the analysis)"
+            )
+        self.records.seal_tail()
+        self.notices.extend(self.records.notes)
+        self._catch_up_belief()
+        event: dict[str, Any] = {"type": "resumed", "backend": backend, "setup": setup}
+        if changes:
+            event["changes"] = changes
+        self._event(event)
+
+    def _catch_up_belief(self) -> None:
+        """Record the belief update a crash cut off after a training answer (or undo)."""
+        if self.session is not None and self.session.belief_pending:
+            answers = self._training_answers()
+            belief = self.learner.belief(answers)
+            self._event(
+                {
+                    "type": "belief",
+                    "answers": len(answers),
+                    "rebuilt": True,
+                    **self.learner.summary(belief),
+                }
+            )
+            self.notices.append(
+                f"the belief after {len(answers)} training answer(s) was missing (a crash); "
+                "it was recomputed from the recorded answers"
+            )
 
     def _load(self) -> None:
         self.session = Session.from_events(self.records.events())
@@ -172,7 +252,6 @@ class SessionRunner:
             pilot=bool(started["pilot"] or started["simulated"]),
             backend=started["backend"],
         )
-        self.records.write_summary(self.session.summary())
 
     def _event(self, event: dict[str, Any]) -> None:
         """Record an event (fsync'd), apply it, and rewrite the summary."""
@@ -299,9 +378,11 @@ class SessionRunner:
         assert self.learner is not None
         trial = self.session.trials.get(OPTIMIZED_ID)
         if trial is None:
-            belief = self.learner.belief(self._training_answers())
-            optimum, details = self.learner.optimum(belief)
-            self._event({"type": "optimum", "handshake": optimum.as_dict(), **details})
+            if self.session.optimum is None:  # else a crash came between optimum and its plan
+                belief = self.learner.belief(self._training_answers())
+                optimum, details = self.learner.optimum(belief)
+                self._event({"type": "optimum", "handshake": optimum.as_dict(), **details})
+            optimum = handshake_from(self.session.optimum["handshake"])
             self._event(
                 {
                     "type": "planned",
@@ -332,8 +413,8 @@ class SessionRunner:
     # --- phase 3 ----------------------------------------------------------------------------
     def _validation(self, robot: Robot) -> None:
         assert self.protocol is not None
-        if not self.session.phase_trials("validation") and self.protocol.validation_pairs:
-            self._plan_validation()
+        if len(self.session.phase_trials("validation")) < self.protocol.validation_pairs:
+            self._plan_validation()  # all of them, or those a crash left unplanned
         trials = self.session.phase_trials("validation")
         n = 0
         while n < len(trials):
@@ -355,6 +436,8 @@ class SessionRunner:
             n += 1
 
     def _plan_validation(self) -> None:
+        """Plan the validation pairs not planned yet: the whole plan is drawn again from the same
+        seeded Generator, so the pairs already planned come out the same and are skipped."""
         assert self.protocol is not None
         optimum = self.session.trials[OPTIMIZED_ID].handshakes["O"]
         rng = np.random.default_rng([self.session.seed, SEED_VALIDATION])
@@ -363,6 +446,8 @@ class SessionRunner:
         for n, index in enumerate(order, 1):
             alt = alternatives[int(index)]
             first = bool(rng.random() < 0.5)
+            if validation_id(n) in self.session.trials:
+                continue
             slots = (
                 {"A": optimum, "B": alt.handshake} if first else {"A": alt.handshake, "B": optimum}
             )

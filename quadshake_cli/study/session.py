@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.study.errors import CorruptRecords
 
 PHASES = ("training", "optimized", "validation")
 STATUSES = ("running", "interrupted", "complete")
@@ -57,6 +58,13 @@ class Session:
     status: str = "running"
     interruptions: list[dict[str, Any]] = field(default_factory=list)
     resumes: list[dict[str, Any]] = field(default_factory=list)
+    #: a training answer (or undo) whose belief update was never recorded (a crash in between)
+    belief_pending: bool = False
+    #: resumes that changed the backend, robot or responder (allowed by the operator)
+    setup_changes: list[dict[str, Any]] = field(default_factory=list)
+    #: some of the session ran on the simulator / was answered by a virtual subject
+    any_simulated: bool = False
+    any_virtual: bool = False
 
     @property
     def subject(self) -> str:
@@ -76,13 +84,47 @@ class Session:
     def answered(self, phase: str) -> list[Trial]:
         return [t for t in self.phase_trials(phase) if t.answer is not None]
 
+    @property
+    def setup(self) -> dict[str, Any]:
+        """The backend, robot and responder the session runs with now (the start's, or those of
+        the last resume that changed them)."""
+        current = started_setup(self.started)
+        for event in self.resumes:
+            current.update({k: v for k, v in (event.get("setup") or {}).items() if v is not None})
+        return current
+
     @classmethod
     def from_events(cls, events: list[dict[str, Any]]) -> Session:
+        """Rebuild the session; CorruptRecords (one line, naming the event) if the log is not a
+        session's: no 'started' first, an event for an unknown trial, a missing field."""
         if not events or events[0].get("type") != "started":
-            raise ValueError("the first event is not 'started'")
-        session = cls(started=events[0])
-        for event in events[1:]:
-            session.apply(event)
+            raise CorruptRecords(
+                "events.jsonl does not begin with a complete 'started' event (empty or torn); "
+                "the records were left untouched"
+            )
+        try:
+            session = cls(started=events[0])
+            session.subject  # noqa: B018  the fields every reader needs
+            session.seed  # noqa: B018
+            session.any_simulated = events[0]["backend"] == "sim" or bool(events[0]["simulated"])
+            session.any_virtual = events[0]["responder"] == "VirtualSubject"
+        except (KeyError, TypeError, ValueError) as exc:
+            raise CorruptRecords(
+                f"the 'started' event of events.jsonl lacks or garbles {exc}; left untouched"
+            ) from None
+        for number, event in enumerate(events[1:], 2):
+            try:
+                session.apply(event)
+            except KeyError as exc:
+                raise CorruptRecords(
+                    f"event {number} of events.jsonl ({event.get('type')!r}) names an unknown "
+                    f"trial or lacks the field {exc}; the records were left untouched"
+                ) from None
+            except (TypeError, ValueError, AttributeError) as exc:
+                raise CorruptRecords(
+                    f"event {number} of events.jsonl ({event.get('type')!r}) is malformed "
+                    f"({exc}); the records were left untouched"
+                ) from None
         return session
 
     def apply(self, event: dict[str, Any]) -> None:
@@ -98,11 +140,16 @@ class Session:
         elif kind == "performed":
             self.trials[event["trial"]].performances.append(event)
         elif kind == "answered":
-            self.trials[event["trial"]].answer = event["answer"]
+            trial = self.trials[event["trial"]]
+            trial.answer = event["answer"]
+            self.belief_pending = self.belief_pending or trial.phase == "training"
         elif kind == "undone":
-            self.trials[event["trial"]].answer = None
+            trial = self.trials[event["trial"]]
+            trial.answer = None
+            self.belief_pending = self.belief_pending or trial.phase == "training"
         elif kind == "belief":
             self.beliefs.append(event)
+            self.belief_pending = False
         elif kind == "optimum":
             self.optimum = event
         elif kind == "interrupted":
@@ -111,6 +158,11 @@ class Session:
         elif kind == "resumed":
             self.status = "running"
             self.resumes.append(event)
+            if event.get("changes"):
+                self.setup_changes.append({"t": event.get("t"), **event["changes"]})
+            self.any_simulated = self.any_simulated or event.get("backend") == "sim"
+            responder = (event.get("setup") or {}).get("responder") or ""
+            self.any_virtual = self.any_virtual or responder.startswith("virtual")
         elif kind == "completed":
             self.status = "complete"
 
@@ -147,8 +199,8 @@ class Session:
         return {
             "subject": self.subject,
             "status": self.status,
-            "pilot": s["pilot"],
-            "simulated": s["simulated"],
+            "pilot": bool(s["pilot"] or self.any_virtual),
+            "simulated": bool(s["simulated"] or self.any_simulated),
             "responder": s["responder"],
             "backend": s["backend"],
             "seed": self.seed,
@@ -170,4 +222,20 @@ class Session:
                 {k: v for k, v in e.items() if k != "type"} for e in self.interruptions
             ],
             "resumes": [{k: v for k, v in e.items() if k != "type"} for e in self.resumes],
+            "setup_changes": list(self.setup_changes),
         }
+
+
+def started_setup(started: dict[str, Any]) -> dict[str, Any]:
+    """backend, robot ("sim" or "IP:PORT"; None if an older record does not say) and responder
+    ("keyboard", "virtual subject SEED") of a 'started' event."""
+    if isinstance(started.get("setup"), dict):
+        return dict(started["setup"])
+    virtual = (started.get("metadata") or {}).get("virtual_subject") or {}
+    responder = (
+        f"virtual subject {virtual.get('seed')}"
+        if started.get("responder") == "VirtualSubject"
+        else "keyboard"
+    )
+    robot = "sim" if started.get("backend") == "sim" else None
+    return {"backend": started.get("backend"), "robot": robot, "responder": responder}

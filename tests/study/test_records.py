@@ -9,18 +9,22 @@ import pytest
 from quadshake_cli.study.errors import CorruptRecords, SessionExists, SessionNotFound
 from quadshake_cli.study.records import SessionRecords, atomic_write_text
 
+STARTED = {"type": "started", "subject": "07"}
+
 
 def test_a_subject_is_created_once_and_never_overwritten(tmp_path: Path):
-    records = SessionRecords(tmp_path, "07").create()
-    records.append({"type": "started", "subject": "07"})
+    records = SessionRecords(tmp_path, "07").create({"type": "started", "subject": "07"})
+    records.append({"type": "performed", "trial": "T01"})
     with pytest.raises(SessionExists, match="session resume --subject 07"):
-        SessionRecords(tmp_path, "07").create()
-    assert records.events() == [{"type": "started", "subject": "07"}]
+        SessionRecords(tmp_path, "07").create(STARTED)
+    assert records.events() == [
+        {"type": "started", "subject": "07"},
+        {"type": "performed", "trial": "T01"},
+    ]
 
 
 def test_events_survive_a_torn_last_line(tmp_path: Path):
-    records = SessionRecords(tmp_path, "07").create()
-    records.append({"type": "started", "n": 1})
+    records = SessionRecords(tmp_path, "07").create({"type": "started", "n": 1})
     records.append({"type": "answered", "n": 2})
     with open(records.path / "events.jsonl", "a") as fh:
         fh.write('{"type": "answ')  # the process died mid-write
@@ -28,7 +32,7 @@ def test_events_survive_a_torn_last_line(tmp_path: Path):
 
 
 def test_a_corrupt_line_in_the_middle_is_an_error_that_touches_nothing(tmp_path: Path):
-    records = SessionRecords(tmp_path, "07").create()
+    records = SessionRecords(tmp_path, "07").create(STARTED)
     (records.path / "events.jsonl").write_text('{"type": "started"}\nnot json\n{"type": "x"}\n')
     before = (records.path / "events.jsonl").read_bytes()
     with pytest.raises(CorruptRecords, match="line 2 is not valid JSON"):
@@ -37,7 +41,7 @@ def test_a_corrupt_line_in_the_middle_is_an_error_that_touches_nothing(tmp_path:
 
 
 def test_corrupted_summary_gives_a_clear_error_and_stays(tmp_path: Path):
-    records = SessionRecords(tmp_path, "07").create()
+    records = SessionRecords(tmp_path, "07").create(STARTED)
     (records.path / "session.yaml").write_text("subject: [07\n")
     with pytest.raises(CorruptRecords, match="not valid YAML; it was left untouched"):
         records.read_summary()
@@ -50,7 +54,7 @@ def test_missing_session_points_to_start(tmp_path: Path):
 
 
 def test_replays_get_new_csv_names(tmp_path: Path):
-    records = SessionRecords(tmp_path, "07").create()
+    records = SessionRecords(tmp_path, "07").create(STARTED)
     first = records.handshake_path("T01A")
     first.write_text("x")
     second = records.handshake_path("T01A")
@@ -81,8 +85,8 @@ def test_a_kill_during_a_rewrite_leaves_the_old_summary(tmp_path: Path):
 def test_events_are_json_lines_with_numpy_values(tmp_path: Path):
     import numpy as np
 
-    records = SessionRecords(tmp_path, "07").create()
+    records = SessionRecords(tmp_path, "07").create(STARTED)
     records.append({"type": "belief", "mean": np.array([0.5, -0.5]), "n": np.int64(3)})
-    line = (records.path / "events.jsonl").read_text().splitlines()[0]
+    first, line = (records.path / "events.jsonl").read_text().splitlines()
     assert json.loads(line) == {"type": "belief", "mean": [0.5, -0.5], "n": 3}
-    assert os.path.getsize(records.path / "events.jsonl") == len(line) + 1
+    assert os.path.getsize(records.path / "events.jsonl") == len(first) + len(line) + 2
