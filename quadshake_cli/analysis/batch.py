@@ -38,6 +38,8 @@ def _run(job: Job, fs: float | None) -> Outcome:
         return Outcome(job.path, recording_metrics(job.path, fs, job.is_passive), None)
     except (RecordingError, ValueError) as exc:
         return Outcome(job.path, None, str(exc))
+    except MemoryError as exc:  # e.g. DTW of a recording far longer than any handshake
+        return Outcome(job.path, None, f"{job.path}: cannot be analysed (MemoryError: {exc})")
 
 
 def default_workers() -> int:

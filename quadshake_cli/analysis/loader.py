@@ -128,6 +128,7 @@ def session_rows(summary: dict, folder: Path) -> tuple[list[dict], dict, list[di
         "status": summary.get("status"),
         "pilot": bool(summary.get("pilot")),
         "simulated": bool(summary.get("simulated")),
+        "setup_changed": bool(summary.get("setup_changes")),
     }
     beliefs = []
     for b in summary.get("beliefs") or []:
@@ -160,6 +161,7 @@ def load_sessions(
     while_computing: Callable[[StudyData], None] | None = None,
     cache: MetricsCache | None = None,
     announce: Callable[[int, int], None] | None = None,
+    summaries: Callable[[Path], tuple[dict, list[str]]] | None = None,
 ) -> StudyData:
     """Every session under sessions_dir with the metrics of every handshake it recorded.
 
@@ -169,6 +171,9 @@ def load_sessions(
     filled (``handshakes`` / ``subjects`` still None) while the workers compute the metrics.
     cache: metrics computed before are taken from it, new ones added; announce: told how many
     recordings will be computed and how many came from the cache (both: batch.analyse_files).
+    summaries: reads a subject folder into (summary, warnings) instead of its session.yaml — the
+    study's rebuilt truth (study.truth.session_truth), which also finds a subject whose
+    session.yaml is missing; its errors skip the subject with one warning.
     """
     import pandas as pd
 
@@ -177,12 +182,22 @@ def load_sessions(
     subject_rows: list[dict] = []
     data = StudyData(handshakes=None, subjects=None)
     wanted = set(subjects) if subjects else None
-    for path in sorted(root.glob(f"*/{SESSION_FILE}")):
-        sid = path.parent.name
+    found = {p.parent for p in root.glob(f"*/{SESSION_FILE}")}
+    if summaries is not None:
+        found |= {p.parent for p in root.glob("*/events.jsonl")}
+    for folder in sorted(f for f in found if not f.name.startswith(".")):
+        sid, path = folder.name, folder / SESSION_FILE
         if wanted is not None and sid not in wanted:
             continue
         try:
-            summary = _read_summary(path)
+            if summaries is None:
+                summary = _read_summary(path)
+            else:
+                try:
+                    summary, notes = summaries(folder)
+                except Exception as exc:  # the reader's own one-line errors (corrupt records)
+                    raise MalformedSession(str(exc)) from None
+                data.warnings.extend(notes)
             if summary.get("status") != "complete" and not include_incomplete:
                 data.left_out[sid] = f"status {summary.get('status')!r}"
                 continue
@@ -193,6 +208,9 @@ def load_sessions(
         except (MalformedSession, KeyError, TypeError, ValueError) as exc:
             data.warnings.append(f"{path}: skipped, malformed session summary ({exc})")
             continue
+        for change in summary.get("setup_changes") or []:
+            said = "; ".join(f"{k} {v[0]} → {v[1]}" for k, v in change.items() if k != "t")
+            data.warnings.append(f"{sid}: resumed with another setup ({said}); flagged")
         rows.extend(hs)
         subject_rows.append(subject_row)
         data.beliefs[str(summary["subject"])] = beliefs
@@ -220,6 +238,7 @@ def load_sessions(
             "status",
             "pilot",
             "simulated",
+            "setup_changed",
         ],
     )
     return data

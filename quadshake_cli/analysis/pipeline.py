@@ -122,6 +122,7 @@ def analyze(
     timings: dict[str, float] | None = None,
     cache: bool = True,
     announce: Callable[[int, int], None] | None = None,
+    summaries: Callable[[Path], tuple[dict, list[str]]] | None = None,
 ) -> AnalysisResult:
     """Load the sessions, compute every metric, write handshakes.csv, subjects.csv, the tables
     (tables.md, tables.tex and one file per table) and the figures into out_dir.
@@ -163,6 +164,7 @@ def analyze(
         while_computing=meanwhile,
         cache=store,
         announce=announce,
+        summaries=summaries,  # loader.load_sessions: the study's rebuilt truth
     )
     if store is not None:
         store.save()

@@ -43,6 +43,7 @@ def analyze_folder(
     the metrics and figures (None: one per CPU); cache: reuse metrics computed into out before."""
     from quadshake_cli.analysis.pipeline import analyze
     from quadshake_cli.study.errors import StudyError
+    from quadshake_cli.study.truth import session_truth
 
     if not Path(sessions_dir).is_dir():
         raise StudyError(f"no sessions folder {sessions_dir} (give --sessions-dir)")
@@ -55,6 +56,7 @@ def analyze_folder(
         workers=workers,
         cache=cache,
         announce=lambda new, cached: _announce(env, new, cached),
+        summaries=session_truth,  # events.jsonl is the truth, whatever session.yaml says
     )
     for warning in result.warnings:
         if result.n_handshakes or not warning.startswith("no session to analyse"):

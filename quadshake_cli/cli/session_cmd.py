@@ -297,11 +297,13 @@ def show(
     """One session: trials, answers, belief, optimum, rating."""
     from quadshake_cli.cli.render import session_tables
     from quadshake_cli.study.records import SessionRecords
-    from quadshake_cli.study.session import Session
+    from quadshake_cli.study.truth import session_truth
 
     records = SessionRecords(sessions_dir, subject).require()
     records.check_summary()  # a corrupted summary is reported, never rewritten
-    summary = Session.from_events(records.events()).summary()
+    summary, notes = session_truth(records.path)  # what the events say, whatever session.yaml says
+    for note in notes:
+        env_of(ctx).message(f"warning: {note}")
     console = env_of(ctx).out()
     for renderable in session_tables(summary):
         console.print(renderable)

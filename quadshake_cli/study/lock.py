@@ -126,7 +126,7 @@ class ExclusiveLock:
         except OSError as exc:
             raise RecordsUnwritable(
                 f"cannot create the lock {self.path} ({exc.strerror}); "
-                "choose a writable folder (--sessions-dir)"
+                "choose a writable --sessions-dir"
             ) from None
 
     def _refusal(self, holder: Holder | None) -> ResourceLocked:

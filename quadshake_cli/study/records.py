@@ -153,8 +153,8 @@ class SessionRecords:
         staging = self.root / f".{self.subject}.new-{os.getpid()}"
         try:
             self.root.mkdir(parents=True, exist_ok=True)
-            if staging.exists():
-                shutil.rmtree(staging)
+            for leftover in self.root.glob(f".{self.subject}.new-*"):
+                shutil.rmtree(leftover)  # of a killed start (the caller holds the lock)
             staging.mkdir()
             (staging / HANDSHAKES_DIR).mkdir()
             line = _line(first_event)
@@ -171,6 +171,7 @@ class SessionRecords:
             raise _unwritable(self.root, exc) from None
         self._digest = hashlib.sha256(line)
         self.log_count = 1
+        self.crash.reach("event")  # event:N counts the first event too
         return self
 
     def require(self) -> SessionRecords:
