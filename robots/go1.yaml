@@ -65,3 +65,13 @@ poses:
     kp_nm_per_rad: 100.0            # N·m/rad, joint PD of the supporting legs (and the FR leg while posing)
     kd_nms_per_rad: 2.0             # N·m·s/rad
   min_support_margin_m: 0.04        # m, COM projection inside the contact polygon, checked after sitting
+
+safe_ranges:
+  # What a protocol may ask of the shaking leg (study/protocol.py refuses anything outside, exit 3;
+  # handshake/controller.py also clamps Kp to the stiffness bound as a second line). At 500 N/m a
+  # 10 cm tracking error asks 50 N of the foot: at most 50 N × 0.426 m (thigh + calf) ≈ 21 N·m at a
+  # joint, within the 23.7 N·m hip/thigh limit, so the PD tracks instead of saturating (k = 900 000
+  # N/m saturates every FR joint). The paper's study uses 30–200 N/m.
+  cartesian_stiffness_n_per_m: {min: 1.0, max: 500.0}  # N/m, k of Kp = k·I₃
+  damping_ratio_s: {min: 0.0, max: 0.1}                # s, kd_ratio of Kd = kd_ratio·Kp (paper: 0.02)
+  control_rate_hz: [500, 1000]                         # Hz, the Go1 low-level rates; nothing else

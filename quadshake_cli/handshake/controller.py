@@ -41,7 +41,8 @@ def cartesian_pd(
 ) -> PDOutput:
     """Torques for joint angles q (rad), rates dq (rad/s), desired foot p_d (m, leg frame).
 
-    stiffness: k in N/m. Torques are clamped to settings.torque_limits_nm.
+    stiffness: k in N/m, clamped to settings.max_stiffness. Torques are clamped to
+    settings.torque_limits_nm.
     """
     p, jac = foot_position_and_jacobian(q, side)
     return cartesian_pd_from_kinematics(p, jac, dq, p_d, stiffness, settings)
@@ -63,8 +64,9 @@ def cartesian_pd_from_kinematics(
         j10 * dq0 + j11 * dq1 + j12 * dq2,
         j20 * dq0 + j21 * dq1 + j22 * dq2,
     )
-    kp = stiffness
-    kd = settings.kd_ratio * stiffness
+    # The second line behind protocol validation: k never exceeds the safe bound (NaN → 0).
+    kp = 0.0 if stiffness != stiffness else min(stiffness, settings.max_stiffness)
+    kd = settings.kd_ratio * kp
     fx = kp * (p_d[0] - p[0]) - kd * v[0]
     fy = kp * (p_d[1] - p[1]) - kd * v[1]
     fz = kp * (p_d[2] - p[2]) - kd * v[2]

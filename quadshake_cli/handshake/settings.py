@@ -13,7 +13,9 @@ class ControllerSettings:
     """The paper's Cartesian PD: Kp = k·I₃, Kd = kd_ratio·Kp, joint damping kd_joint.
 
     rate_hz: control rate (Hz); kd_ratio: s; kd_joint: N·m·s/rad; waiting_stiffness: k (N/m) used
-    while waiting for a grasp and returning; torque_limits_nm: per joint (hip, thigh, calf), N·m.
+    while waiting for a grasp and returning; torque_limits_nm: per joint (hip, thigh, calf), N·m;
+    max_stiffness: N/m, the controller clamps k to it (a protocol sets it from robots/go1.yaml's
+    safe_ranges; inf: no clamp beyond the torque limits).
     """
 
     rate_hz: float = 1000.0
@@ -21,6 +23,7 @@ class ControllerSettings:
     kd_joint: float = 0.8
     waiting_stiffness: float = 200.0
     torque_limits_nm: tuple[float, float, float] = GO1_TORQUE_LIMITS_NM
+    max_stiffness: float = float("inf")
 
     @property
     def dt_s(self) -> float:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -32,8 +32,12 @@ class ProtocolError(ValueError):
 
 
 def _describe(value: Any) -> str:
-    if isinstance(value, str):
-        return repr(value)
+    if isinstance(value, str):  # a long text (or another file's contents) is never echoed
+        return (
+            repr(value)
+            if len(value) <= 60 and "\n" not in value
+            else f"a text of {len(value)} characters"
+        )
     if isinstance(value, bool):
         return f"{str(value).lower()} (a boolean)"
     if isinstance(value, dict):
@@ -162,9 +166,51 @@ class Protocol:
 
     def with_overrides(self, **changes: Any) -> Protocol:
         """A copy with dataclass fields replaced (e.g. a short test protocol)."""
-        from dataclasses import replace
-
         return replace(self, **changes)
+
+
+SAFE_RANGES_KEY = "safe_ranges"
+
+
+@dataclass(frozen=True)
+class SafeRanges:
+    """robots/go1.yaml's ``safe_ranges:``: Cartesian stiffness k (N/m), damping ratio kd_ratio (s),
+    control rates (Hz). A protocol outside them is refused."""
+
+    stiffness: Range
+    damping_ratio: Range
+    rates_hz: tuple[float, ...]
+
+
+def load_safe_ranges(robot_yaml: Path | None = None) -> SafeRanges:
+    """The safe ranges of the robot model (default: the shipped robots/go1.yaml)."""
+    import yaml
+
+    from quadshake_cli.paths import robots_dir
+
+    path = Path(robot_yaml) if robot_yaml is not None else Path(robots_dir()) / "go1.yaml"
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    data = (yaml.load(path.read_text(encoding="utf-8"), Loader=loader) or {}).get(SAFE_RANGES_KEY)
+    section = _Section(data, SAFE_RANGES_KEY, str(path))
+    stiffness = _range(section, "cartesian_stiffness_n_per_m", "N/m", 0.0)
+    damping = section.section("damping_ratio_s")
+    damping_range = Range(damping.number("min", unit="s", low=0), damping.number("max", unit="s"))
+    damping.finish()
+    rates = section.raw("control_rate_hz")
+    if not isinstance(rates, list) or not rates or not all(isinstance(r, int) for r in rates):
+        raise section.fail("control_rate_hz", rates, "a list of rates in Hz")
+    section.finish()
+    return SafeRanges(stiffness, damping_range, tuple(float(r) for r in rates))
+
+
+def _within_safe(source: str, key: str, value: float, allowed: Range, what: str) -> None:
+    if not allowed.low <= value <= allowed.high:
+        raise ProtocolError(
+            source,
+            key,
+            f"{value:g}",
+            f"{allowed.low:g}–{allowed.high:g} {what} (robots/go1.yaml {SAFE_RANGES_KEY})",
+        )
 
 
 def _range(section: _Section, name: str, unit: str, low_bound: float) -> Range:
@@ -193,6 +239,9 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
     frequency = _range(params, "frequency_hz", "Hz", 0.0)
     stiffness = _range(params, "stiffness", "N/m", 0.0)
     params.finish()
+    safe = load_safe_ranges()
+    _within_safe(source, "parameters.stiffness.min", stiffness.low, safe.stiffness, "N/m")
+    _within_safe(source, "parameters.stiffness.max", stiffness.high, safe.stiffness, "N/m")
     if amplitude.high > 10.0:
         raise ProtocolError(
             source, "parameters.amplitude_cm.max", f"{amplitude.high:g}", "at most 10 cm (features)"
@@ -291,6 +340,16 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         ),
     )
     ctl.finish()
+    if controller.rate_hz not in safe.rates_hz:
+        raise ProtocolError(
+            source,
+            "controller.rate_hz",
+            f"{controller.rate_hz:g} Hz",
+            " or ".join(f"{r:g}" for r in safe.rates_hz)
+            + f" Hz (robots/go1.yaml {SAFE_RANGES_KEY})",
+        )
+    _within_safe(source, "controller.kd_ratio", controller.kd_ratio, safe.damping_ratio, "s")
+    controller = replace(controller, max_stiffness=safe.stiffness.high)
 
     gr = top.section("grasp")
     grasp = GraspSettings(
@@ -364,21 +423,108 @@ def resolve_protocol_path(name_or_path: str | Path) -> Path:
     return protocols_dir() / f"{name_or_path}.yaml"
 
 
-def _read_mapping(path: Path, chain: tuple[Path, ...] = ()) -> tuple[dict, bytes]:
+#: The largest protocol file read (a protocol is ~2 KiB; /dev/zero would never end).
+MAX_PROTOCOL_BYTES = 256 * 1024
+#: Deepest nesting of mappings / lists accepted (a protocol has 3 levels).
+MAX_DEPTH = 20
+#: Longest integer accepted, in digits (Python refuses to parse more than 4300).
+MAX_DIGITS = 30
+
+
+class _Refused(Exception):
+    """Raised by the loader for what YAML allows but a protocol never holds."""
+
+    def __init__(self, found: str, line: int) -> None:
+        super().__init__(found)
+        self.found, self.line = found, line
+
+
+def _protocol_loader():
+    """A yaml.SafeLoader that refuses duplicate keys, deep nesting and huge integers."""
     import yaml
+
+    class ProtocolLoader(yaml.SafeLoader):
+        depth = 0
+
+        def compose_node(self, parent, index):  # type: ignore[override]
+            self.depth += 1
+            try:
+                if self.depth > MAX_DEPTH:
+                    raise _Refused(
+                        f"nesting deeper than {MAX_DEPTH} levels (nested too deeply)",
+                        self.peek_event().start_mark.line + 1,
+                    )
+                return super().compose_node(parent, index)
+            finally:
+                self.depth -= 1
+
+        def construct_mapping(self, node, deep=False):  # type: ignore[override]
+            seen: set = set()
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    duplicate = key in seen
+                except TypeError:  # an unhashable key: let PyYAML report it
+                    break
+                if duplicate:
+                    raise _Refused(
+                        f"duplicate key {_describe(key)} at line {key_node.start_mark.line + 1}",
+                        key_node.start_mark.line + 1,
+                    )
+                seen.add(key)
+            return super().construct_mapping(node, deep=deep)
+
+        def construct_yaml_int(self, node):  # type: ignore[override]
+            digits = sum(ch.isdigit() for ch in str(node.value))
+            if digits > MAX_DIGITS:
+                raise _Refused(
+                    f"an integer too long ({digits} digits) at line {node.start_mark.line + 1}",
+                    node.start_mark.line + 1,
+                )
+            return super().construct_yaml_int(node)
+
+    ProtocolLoader.add_constructor("tag:yaml.org,2002:int", ProtocolLoader.construct_yaml_int)
+    return ProtocolLoader
+
+
+def _read_bytes(path: Path) -> bytes:
+    """The file's bytes, refusing what is not a regular file of at most MAX_PROTOCOL_BYTES."""
+    import stat
 
     source = str(path)
     try:
-        raw = path.read_bytes()
+        if not stat.S_ISREG(path.stat().st_mode):
+            raise ProtocolError(source, "", "not a regular file", "a protocol YAML file")
+        with open(path, "rb") as fh:
+            raw = fh.read(MAX_PROTOCOL_BYTES + 1)
     except FileNotFoundError:
         raise ProtocolError(source, "", "no such file", "a protocol YAML file") from None
     except OSError as exc:
         raise ProtocolError(
             source, "", f"an unreadable file ({exc.strerror})", "a readable file"
         ) from None
+    if len(raw) > MAX_PROTOCOL_BYTES:
+        raise ProtocolError(
+            source,
+            "",
+            f"a file larger than {MAX_PROTOCOL_BYTES // 1024} KiB",
+            "a protocol YAML file (a few KiB)",
+        )
+    return raw
+
+
+def _read_mapping(path: Path, chain: tuple[Path, ...] = ()) -> tuple[dict, bytes]:
+    import yaml
+
+    source = str(path)
+    raw = _read_bytes(path)
     try:
-        data = yaml.safe_load(raw)
-    except yaml.YAMLError as exc:
+        data = yaml.load(raw, Loader=_protocol_loader())  # noqa: S506  a SafeLoader subclass
+    except _Refused as exc:
+        raise ProtocolError(source, "", exc.found, "a protocol YAML file") from None
+    except RecursionError:
+        raise ProtocolError(source, "", "nesting nested too deeply", "a protocol") from None
+    except (yaml.YAMLError, ValueError) as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark else "somewhere"
         raise ProtocolError(source, "", f"invalid YAML at {where}", "well-formed YAML") from None
@@ -386,8 +532,12 @@ def _read_mapping(path: Path, chain: tuple[Path, ...] = ()) -> tuple[dict, bytes
         raise ProtocolError(source, "(top level)", _describe(data), "a mapping of sections")
     base = data.get("base")
     if base is not None:
-        if not isinstance(base, str):
+        if not isinstance(base, str) or not base.strip():
             raise ProtocolError(source, "base", _describe(base), "the name of another protocol")
+        if ("/" in base or "." in base) and Path(base).suffix not in (".yaml", ".yml"):
+            raise ProtocolError(
+                source, "base", _describe(base), "a protocol's name or a .yaml / .yml file"
+            )
         base_path = resolve_protocol_path(base)
         if base_path.resolve() in chain or base_path.resolve() == path.resolve():
             raise ProtocolError(source, "base", repr(base), "no cycle of base protocols")
