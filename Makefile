@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 DEMO_DIR ?= $(shell mktemp -d -t quadshake-demo-XXXXXX)
 
-.PHONY: install test lint demo bench clean
+.PHONY: install test lint demo bench chaos clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -27,6 +27,11 @@ demo: install
 
 bench: install
 	$(BIN)/python bench/run_all.py
+
+# 50 random SIGKILLs of a session (some resumes killed again), each checked against the
+# uninterrupted run of the same seed (tests/study/test_chaos.py; `make test` runs 3).
+chaos: install
+	QUADSHAKE_CHAOS_KILLS=50 $(BIN)/python -m pytest tests/study/test_chaos.py -q
 
 clean:
 	rm -rf $(VENV) build dist .pytest_cache .ruff_cache
