@@ -8,17 +8,15 @@ QUADSHAKE_CRASH_AT=POINT:N (study/records.py) at a chosen event boundary.
 import json
 import os
 import signal
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
+from session_process import OPERATOR, run_session
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 TINY = str(DATA / "tiny.yaml")  # 2 training pairs, OPT, 1 validation pair
 SHORT = str(DATA / "short.yaml")  # 3 training pairs, OPT, 2 validation pairs
-OPERATOR = ("--group", "male", "--age", "30", "--operator", "AB", "--consent")
 
 
 def summary(folder: Path) -> dict:
@@ -60,14 +58,7 @@ def _interrupted_keyboard_session(cli, root: Path, subject: str = "07", keys: st
 
 
 def _session(root: Path, command: str, subject: str, protocol: str, crash: str | None = None):
-    argv = [sys.executable, "-m", "quadshake_cli", "session", command, "--subject", subject]
-    if command == "start":
-        argv += ["--protocol", protocol, "--seed", "13"]
-    argv += ["--sessions-dir", str(root), "--virtual-subject", "6", "--no-input"]
-    env = {k: v for k, v in os.environ.items() if k != "QUADSHAKE_CRASH_AT"}
-    if crash:
-        env["QUADSHAKE_CRASH_AT"] = crash
-    return subprocess.run(argv, env=env, capture_output=True, text=True, timeout=300)
+    return run_session(root, command, subject, protocol, crash)
 
 
 @pytest.fixture(scope="module")

@@ -10,13 +10,12 @@ summary rewrite, after the N-th handshake CSV, or while the subject's folder is 
 import json
 import os
 import signal
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from session_process import run_session
 
 TINY = str(Path(__file__).resolve().parents[1] / "data" / "tiny.yaml")
 KILLS = int(os.environ.get("QUADSHAKE_CHAOS_KILLS", "3"))
@@ -24,14 +23,7 @@ SEED = int(os.environ.get("QUADSHAKE_CHAOS_SEED", "2026"))
 
 
 def _run(root: Path, command: str, subject: str, crash: str | None = None):
-    argv = [sys.executable, "-m", "quadshake_cli", "session", command, "--subject", subject]
-    if command == "start":
-        argv += ["--protocol", TINY, "--seed", "13"]
-    argv += ["--sessions-dir", str(root), "--virtual-subject", "6", "--no-input"]
-    env = {k: v for k, v in os.environ.items() if k != "QUADSHAKE_CRASH_AT"}
-    if crash:
-        env["QUADSHAKE_CRASH_AT"] = crash
-    return subprocess.run(argv, env=env, capture_output=True, text=True, timeout=300)
+    return run_session(root, command, subject, TINY, crash)
 
 
 def _events(folder: Path) -> list[dict]:

@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 import pytest
+from session_process import OPERATOR, session_argv
 
 from quadshake_cli.study.errors import ResourceLocked
 from quadshake_cli.study.lock import (
@@ -109,33 +110,12 @@ def test_robot_locks_are_per_address_and_shared_by_every_sessions_folder(tmp_pat
 TINY = str(Path(__file__).resolve().parents[1] / "data" / "tiny.yaml")
 
 
-def _cli(*args: str) -> list[str]:
-    return [sys.executable, "-m", "quadshake_cli", "session", *args]
-
-
 @pytest.mark.slow
 def test_start_and_two_resumes_of_one_subject_only_one_runs(tmp_path: Path):
     """The operator's start waits for T01's answer (holding the lock) while two resumes of the
     same subject are tried: both are refused with one line naming the start's process, exit 5."""
     start = subprocess.Popen(
-        _cli(
-            "start",
-            "--subject",
-            "07",
-            "--protocol",
-            TINY,
-            "--sessions-dir",
-            str(tmp_path),
-            "--seed",
-            "13",
-            "--group",
-            "male",
-            "--age",
-            "30",
-            "--operator",
-            "AB",
-            "--consent",
-        ),
+        session_argv("start", "07", tmp_path, "--protocol", TINY, "--seed", "13", *OPERATOR),
         stdin=subprocess.PIPE,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -147,9 +127,7 @@ def test_start_and_two_resumes_of_one_subject_only_one_runs(tmp_path: Path):
         if log.exists() and '"trial":"T01","slot":"B"' in log.read_text():
             break  # T01 performed: the start now waits for its answer
         time.sleep(0.05)
-    resume = _cli(
-        "resume", "--subject", "07", "--sessions-dir", str(tmp_path), "--virtual-subject", "6"
-    )
+    resume = session_argv("resume", "07", tmp_path, "--virtual-subject", "6")
     others = [
         subprocess.run([*resume, "--no-input"], capture_output=True, text=True) for _ in range(2)
     ]
