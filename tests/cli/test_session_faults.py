@@ -8,6 +8,8 @@ QUADSHAKE_CRASH_AT=POINT:N (study/records.py) at a chosen event boundary.
 import json
 import os
 import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -469,3 +471,64 @@ def test_a_full_disk_during_an_event_leaves_complete_lines_only(cli, tmp_path, m
     )  # fmt: skip
     assert again.code == 0, again.err
     assert summary(tmp_path / "07")["status"] == "complete"
+
+
+# --- item 1 through the CLI: a robot driven by another process; item 7: a robot that never answers
+
+
+HOLD_ROBOT = (
+    "import sys, time; from quadshake_cli.study.lock import robot_lock; "
+    "lock = robot_lock('127.0.0.1', int(sys.argv[1])).acquire(); "
+    "print('held', flush=True); time.sleep(60)"
+)
+
+
+def _silent_port() -> int:
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]  # closed again: nothing answers there
+
+
+def test_a_robot_driven_by_another_process_is_refused_before_any_record(cli, tmp_path, monkeypatch):
+    monkeypatch.setenv("QUADSHAKE_LOCK_DIR", str(tmp_path / "locks"))
+    port = _silent_port()
+    holder = subprocess.Popen(
+        [sys.executable, "-c", HOLD_ROBOT, str(port)],
+        stdout=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "QUADSHAKE_LOCK_DIR": str(tmp_path / "locks")},
+    )
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        r = cli(
+            "session", "start", "--subject", "07", "--protocol", TINY, "--backend", "go1",
+            "--robot-ip", "127.0.0.1", "--robot-port", str(port),
+            "--sessions-dir", str(tmp_path / "other-lab"), "--virtual-subject", "1", "--no-input",
+        )  # fmt: skip
+    finally:
+        holder.kill()
+        holder.wait()
+    assert r.code == 5
+    assert f"robot 127.0.0.1:{port} is in use by process {holder.pid}" in one_line(r.err)
+    assert not (tmp_path / "other-lab" / "07").exists()
+
+
+@pytest.mark.slow
+def test_a_start_on_a_silent_robot_leaves_a_subject_that_start_reuses(cli, tmp_path, monkeypatch):
+    monkeypatch.setenv("QUADSHAKE_LOCK_DIR", str(tmp_path / "locks"))
+    silent = cli(
+        "session", "start", "--subject", "07", "--protocol", TINY, "--backend", "go1",
+        "--robot-ip", "127.0.0.1", "--robot-port", str(_silent_port()),
+        "--sessions-dir", str(tmp_path), "--virtual-subject", "4", "--no-input",
+    )  # fmt: skip
+    assert silent.code == 4, silent.err
+    assert "performed" not in kinds(tmp_path / "07")
+    again = cli(
+        "session", "start", "--subject", "07", "--protocol", TINY, "--sessions-dir", str(tmp_path),
+        "--virtual-subject", "4", "--no-input", "--seed", "9",
+    )  # fmt: skip
+    assert again.code == 0, again.err
+    assert summary(tmp_path / "07")["status"] == "complete"
+    assert summary(tmp_path / "07")["backend"] == "sim"
