@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from quadshake_cli.study.errors import CorruptRecords
-from quadshake_cli.study.records import SessionRecords
+from quadshake_cli.study.records import EVENTS_FILE, SessionRecords
 from quadshake_cli.study.session import Session
 
 
@@ -38,9 +38,13 @@ def missing_belief(session: Session) -> dict[str, Any] | None:
 def session_truth(folder: Path) -> tuple[dict[str, Any], list[str]]:
     """(the summary of folder's events, notes): one note naming the folder if session.yaml was
     missing, unreadable or disagreed with the log, one if a belief had to be recomputed.
+    A folder without events.jsonl (a synthetic study's) gives its session.yaml as it is.
     Raises CorruptRecords / SessionNotFound (StudyError) if the log itself cannot be read."""
     folder = Path(folder)
-    records = SessionRecords(folder.parent, folder.name).require()
+    records = SessionRecords(folder.parent, folder.name)
+    if not (folder / EVENTS_FILE).exists():  # a summary-only folder (a synthetic study)
+        return records.read_summary(), []
+    records.require()
     session = Session.from_events(records.events())
     notes: list[str] = []
     try:
