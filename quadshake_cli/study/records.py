@@ -369,8 +369,11 @@ class SessionRecords:
 
     def save_recording(self, name: str, recording) -> Path:
         path = self.handshake_path(name)
-        recording.save_csv(path)
-        _fsync_dir(path.parent)
+        try:
+            recording.save_csv(path)
+            _fsync_dir(path.parent)
+        except OSError as exc:  # a full disk: the CSV is written atomically, so nothing half-made
+            raise _unwritable(path.parent, exc) from None
         self.crash.reach("csv")
         return path
 
