@@ -150,6 +150,15 @@ def test_a_crash_between_the_optimum_and_its_plan_keeps_one_optimum(tmp_path, re
 def test_a_crash_between_an_answer_and_its_belief_leaves_no_gap(tmp_path, reference_short, which):
     n = _index(reference_short, lambda e: e["type"] == "answered" and e["trial"] == f"T0{which}")
     assert _session(tmp_path, "start", "R", SHORT, crash=f"event:{n}").returncode == -9
+    # Before any resume, `show` and `analyze` read the belief recomputed from the answers.
+    from quadshake_cli.study.truth import session_truth
+
+    truth, notes = session_truth(tmp_path / "R")
+    assert [b["answers"] for b in truth["beliefs"]] == list(range(1, which + 1))
+    assert truth["beliefs"][-1]["mean"] == pytest.approx(
+        summary(reference_short)["beliefs"][which - 1]["mean"], abs=1e-12
+    )
+    assert sum("recomputed from the recorded answers" in note for note in notes) == 1
     resumed = _session(tmp_path, "resume", "R", SHORT)
     assert resumed.returncode == 0, resumed.stderr
     assert "recomputed from the recorded answers" in resumed.stderr
