@@ -15,7 +15,6 @@ import datetime as _dt
 import fcntl
 import os
 import tempfile
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -183,18 +182,6 @@ def robot_lock(ip: str, port: int) -> ExclusiveLock:
         f"robot {ip}:{port}",
         "one process drives a robot at a time: end the other session first",
     )
-
-
-@contextlib.contextmanager
-def hold(*locks: ExclusiveLock | None) -> Iterator[list[str]]:
-    """Hold every lock given (None is skipped) for the block; yields the notes of stale locks."""
-    with contextlib.ExitStack() as stack:
-        notes: list[str] = []
-        for lock in locks:
-            if lock is not None:
-                stack.enter_context(lock)
-                notes.extend(lock.notes)
-        yield notes
 
 
 class NoLock(ExclusiveLock):
