@@ -33,6 +33,9 @@ validation:
     amplitude_cm: 2.0        # cm, ± on the optimum
     frequency_hz: 0.5        # Hz, ±
     stiffness: 40.0          # N/m, ±
+  at_edge: inward            # inward | clip: a change leaving the range goes inward by 2δ, or is
+                             #   clipped to the edge (docs/paper.md); a passive optimum starts
+                             #   from the gentlest active handshake (a_min, f_min, k)
 
 controller:
   rate_hz: 1000              # Hz, control loop

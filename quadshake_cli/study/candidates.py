@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.handshake.validation_rule import validation_steps
 from quadshake_cli.study.protocol import PERTURBABLE, Protocol
 
 
@@ -32,8 +33,9 @@ def make_candidates(protocol: Protocol, rng: np.random.Generator) -> list[Handsh
 class Alternative:
     """A validation comparison: the optimum against `handshake`, which changes `parameter`.
 
-    direction: "+" or "−" as applied; requested: the change asked for (in the parameter's unit);
-    note: why the applied change differs from the request ("" when it does not).
+    direction: "+" or "−" as requested; requested / applied: the change asked for and the change
+    performed (signed, in the parameter's unit; they differ at a range edge or for a passive
+    optimum); rule: the protocol's ``validation.at_edge``; note: why applied differs ("" if not).
     """
 
     parameter: str
@@ -41,74 +43,45 @@ class Alternative:
     requested: float
     handshake: Handshake
     note: str = ""
+    applied: float = 0.0
+    rule: str = "inward"
 
     def as_dict(self) -> dict:
         return {
             "parameter": self.parameter,
             "direction": self.direction,
-            "requested": self.requested,
+            "requested": abs(self.requested),
+            "requested_change": self.requested,
+            "applied_change": self.applied,
+            "at_edge": self.rule,
             "handshake": self.handshake.as_dict(),
             "note": self.note,
         }
 
 
-def _perturbed(optimum: Handshake, parameter: str, value: float) -> Handshake:
-    values = optimum.as_dict()
-    values[parameter] = value
-    return Handshake(**values)
-
-
 def validation_alternatives(optimum: Handshake, protocol: Protocol) -> list[Alternative]:
-    """One alternative per perturbed parameter and direction (± as in the paper).
-
-    A change that would leave the range is reflected to the other side (the protocol guarantees
-    2·δ ≤ range, so one side always fits). For a passive optimum (a = f = 0) amplitude and frequency
-    changes are not handshakes of the protocol: they become the gentlest active handshakes at the
-    same stiffness (a = a_min, f = f_min) moved up by δ in that parameter. Duplicates are dropped.
-    """
+    """One alternative per perturbed parameter and direction (± as in the paper), always distinct
+    and never the optimum: the rule of ``handshake.validation_rule`` with the protocol's
+    ``validation.at_edge`` (a change leaving the range goes inward by 2δ, or is clipped to the
+    edge; a passive optimum starts from the gentlest active handshake)."""
     r = protocol.ranges
-    bounds = {
-        "amplitude_cm": r.amplitude_cm,
-        "frequency_hz": r.frequency_hz,
-        "stiffness": r.stiffness,
-    }
-    out: list[Alternative] = []
-    for parameter in PERTURBABLE:
-        if parameter not in protocol.perturbations:
-            continue
-        delta = protocol.perturbations[parameter]
-        if optimum.is_passive and parameter != "stiffness":
-            gentle = Handshake(
-                r.amplitude_cm.low, r.frequency_hz.low, optimum.stiffness, r.duration_s
-            )
-            bumped = _perturbed(gentle, parameter, bounds[parameter].low + delta)
-            out.append(
-                Alternative(parameter, "+", delta, gentle, "passive optimum: gentlest active")
-            )
-            out.append(
-                Alternative(parameter, "+", delta, bumped, "passive optimum: active, moved up")
-            )
-            continue
-        base = getattr(optimum, parameter)
-        for sign, name in ((1.0, "+"), (-1.0, "−")):
-            value, note, applied = base + sign * delta, "", name
-            if not bounds[parameter].contains(value):
-                value, applied = base - sign * delta, ("−" if name == "+" else "+")
-                note = f"{name}{delta:g} leaves the range: reflected"
-            out.append(
-                Alternative(parameter, applied, delta, _perturbed(optimum, parameter, value), note)
-            )
-    return _distinct(out, optimum)
-
-
-def _distinct(alternatives: list[Alternative], optimum: Handshake) -> list[Alternative]:
-    """Each handshake once, never the optimum itself (a reflected change can repeat the other
-    direction's: k = 200 ± 40 in a 30–200 range both give 160). A subject then meets fewer pairs
-    rather than the same comparison twice."""
-    seen = {optimum}
-    out = []
-    for alt in alternatives:
-        if alt.handshake not in seen:
-            seen.add(alt.handshake)
-            out.append(alt)
-    return out
+    ranges = (r.amplitude_cm, r.frequency_hz, r.stiffness)
+    steps = validation_steps(
+        (optimum.amplitude_cm, optimum.frequency_hz, optimum.stiffness),
+        [x.low for x in ranges],
+        [x.high for x in ranges],
+        {p: protocol.perturbations[p] for p in PERTURBABLE if p in protocol.perturbations},
+        protocol.validation_at_edge,
+    )
+    return [
+        Alternative(
+            parameter=step.parameter,
+            direction="+" if step.requested > 0 else "−",
+            requested=step.requested,
+            handshake=Handshake(*step.values, optimum.duration_s),
+            note=step.note,
+            applied=step.applied,
+            rule=protocol.validation_at_edge,
+        )
+        for step in steps
+    ]

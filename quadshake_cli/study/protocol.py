@@ -14,6 +14,7 @@ from typing import Any
 
 from quadshake_cli.handshake.params import ParameterRanges, Range
 from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
+from quadshake_cli.handshake.validation_rule import AT_EDGE_RULES
 from quadshake_cli.paths import protocols_dir
 
 DEFAULT_PROTOCOL = "chappuis2024"
@@ -149,6 +150,7 @@ class Protocol:
     source: str = "<memory>"
     sha256: str = ""
     mapping: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    validation_at_edge: str = "inward"
 
     @property
     def n_candidates(self) -> int:
@@ -279,6 +281,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         raise val.fail(
             "pairs", vpairs, f"at most {2 * len(perturbations)} (± for each perturbed parameter)"
         )
+    at_edge = val.choice("at_edge", AT_EDGE_RULES, "inward")
     val.finish()
 
     ctl = top.section("controller")
@@ -336,6 +339,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         counterbalance=counterbalance,
         ratings=tuple(ratings),
         validation_pairs=vpairs,
+        validation_at_edge=at_edge,
         perturbations=perturbations,
         controller=controller,
         grasp=grasp,
