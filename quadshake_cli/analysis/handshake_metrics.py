@@ -43,6 +43,7 @@ METRIC_KEYS = (
     "hand_amplitude_m",
     "hand_frequency_hz",
     "mean_abs_torque_nm",
+    "abs_mean_torque_nm",
     "mean_abs_power_w",
 )
 
@@ -105,7 +106,8 @@ def handshake_metrics(frame, fs: float = 1000.0, is_passive: bool | None = None)
     trajectory (peak-to-peak below 0.1 mm). Passive handshakes get NaN amplitude/frequency errors.
     Keys are METRIC_KEYS: amplitudes m, frequencies Hz, errors %, DTW m (and its path length in
     cells and D/|P| in m), PLV with ψ in rad and its source ("hand" where the hand's motion is known,
-    else "foot"), torque N·m, power W. Raises RecordingError when the frame cannot be analysed.
+    else "foot"), torque N·m (mean_abs_torque_nm = Σ_j mean|τ_j|, abs_mean_torque_nm = Σ_j |mean τ_j|),
+    power W. Raises RecordingError when the frame cannot be analysed.
     """
     optional = ("t_s", *RATE_COLUMNS)
     missing = [c for c in USED_COLUMNS if c not in frame.columns and c not in optional]
@@ -165,6 +167,7 @@ def handshake_metrics(frame, fs: float = 1000.0, is_passive: bool | None = None)
         "hand_amplitude_m": hand_osc.amplitude_m if hand_osc else nan,
         "hand_frequency_hz": hand_osc.frequency_hz if hand_osc else nan,
         "mean_abs_torque_nm": m.mean_abs_torque(tau),
+        "abs_mean_torque_nm": m.abs_mean_torque(tau),
         "mean_abs_power_w": power,
     }
 

@@ -23,6 +23,7 @@ __all__ = [
     "frequency",
     "frequency_zero_crossings",
     "handshake_errors",
+    "abs_mean_torque",
     "mean_abs_power",
     "mean_abs_torque",
     "oscillation",
@@ -304,14 +305,26 @@ def plv(robot: np.ndarray, human: np.ndarray, fs: float) -> tuple[float, float]:
     return float(np.abs(mean)), float(np.angle(mean))
 
 
-def mean_abs_torque(tau: np.ndarray) -> float:
-    """τ̄ = Σ over joints of mean_t |τ_j(t)|, in N·m; tau is (n_samples, n_joints) or (n_samples,)."""
+def _torque_matrix(tau: np.ndarray) -> np.ndarray:
     tau = np.asarray(tau, dtype=float)
     if tau.ndim == 1:
         tau = tau[:, None]
     if tau.ndim != 2 or tau.shape[0] == 0:
         raise ValueError(f"tau must be (n_samples, n_joints), got shape {tau.shape}")
-    return float(np.sum(np.mean(np.abs(tau), axis=0)))
+    return tau
+
+
+def mean_abs_torque(tau: np.ndarray) -> float:
+    """τ̄ = Σ over joints of mean_t |τ_j(t)|, in N·m (docs/specs/metrics.md; Table III's "Mean
+    torque"): the effort, an oscillating torque counts. tau is (n_samples, n_joints) or (n,)."""
+    return float(np.sum(np.mean(np.abs(_torque_matrix(tau)), axis=0)))
+
+
+def abs_mean_torque(tau: np.ndarray) -> float:
+    """Σ over joints of |mean_t τ_j(t)|, in N·m: the paper's literal words ("summing the absolute
+    mean torque of each of the three motors"). An oscillation about the holding torque cancels in
+    the mean, so this is ≤ mean_abs_torque and mostly measures the static load (docs/paper.md)."""
+    return float(np.sum(np.abs(np.mean(_torque_matrix(tau), axis=0))))
 
 
 def mean_abs_power(tau: np.ndarray, dq: np.ndarray) -> float:

@@ -39,7 +39,15 @@ EXTRA_METRICS = {
     "frequency_error_signed_pct": "Signed frequency error [%]",
     "dtw_mean_m": "DTW / |P| [m]",
     "plv_phase_rad": "PLV phase ψ [rad]",
+    "abs_mean_torque_nm": "Torque Σ |mean τ| [N·m]",
     "mean_abs_power_w": "Mean power [W]",
+}
+# Table III's torque row is Σ_j mean_t|τ_j| (docs/specs/metrics.md), not the paper's literal
+# "absolute mean torque" Σ_j |mean_t τ_j|: the second cancels the oscillating torque the paper
+# reads as the robot fighting the hand, and is ~1/3 smaller; both are in handshakes.csv.
+TORQUE_DEFINITIONS = {
+    "mean_abs_torque_nm": "Σ_j mean_t |τ_j(t)| (the spec; Table III's row)",
+    "abs_mean_torque_nm": "Σ_j |mean_t τ_j(t)| (the paper's literal wording)",
 }
 
 HANDSHAKE_COLUMNS = (

@@ -116,6 +116,22 @@ def test_mean_abs_torque_sums_per_joint_means():
     assert M.mean_abs_torque(np.array([1.0, -3.0])) == pytest.approx(2.0)
 
 
+def test_the_two_torque_definitions_differ_on_an_oscillating_torque():
+    t = np.arange(3000) / FS
+    hold = np.array([0.5, -1.5, 2.0])  # N·m, the static load per joint
+    swing = np.array([1.0, 2.0, 0.5])  # N·m, the oscillation about it
+    tau = hold + swing * np.sin(2 * np.pi * 2.0 * t)[:, None]
+    # Σ |mean τ_j| keeps only the load; Σ mean |τ_j| also counts the swing
+    assert M.abs_mean_torque(tau) == pytest.approx(0.5 + 1.5 + 2.0, abs=1e-9)
+    expected = sum(
+        np.mean(np.abs(hold[j] + swing[j] * np.sin(2 * np.pi * 2.0 * t))) for j in range(3)
+    )
+    assert M.mean_abs_torque(tau) == pytest.approx(expected)
+    assert M.mean_abs_torque(tau) > 1.05 * M.abs_mean_torque(tau)
+    steady = np.tile(hold, (100, 1))  # no oscillation: both agree
+    assert M.mean_abs_torque(steady) == pytest.approx(M.abs_mean_torque(steady))
+
+
 def test_mean_abs_power_is_torque_times_rate():
     tau, dq = np.full((10, 3), 2.0), np.full((10, 3), -0.5)
     assert M.mean_abs_power(tau, dq) == pytest.approx(3.0)
