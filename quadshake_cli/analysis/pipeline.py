@@ -122,6 +122,7 @@ def analyze(
     timings: dict[str, float] | None = None,
     cache: bool = True,
     announce: Callable[[int, int], None] | None = None,
+    exclusions: list | None = None,
 ) -> AnalysisResult:
     """Load the sessions, compute every metric, write handshakes.csv, subjects.csv, the tables
     (tables.md, tables.tex and one file per table) and the figures into out_dir.
@@ -134,13 +135,18 @@ def analyze(
     cache: reuse the metrics of recordings analysed before into this out_dir (metrics_cache;
     False computes everything and leaves the cache file alone). announce: called with (handshakes
     to compute, handshakes from the cache) once the sessions are read, before the long part.
+    exclusions: per-metric exclusion rules (analysis.exclusions.ExclusionRule); None reads
+    ``exclusions.yaml`` in sessions_dir (none if absent). The CSVs keep every value.
     """
     from quadshake_cli.analysis.batch import run_parallel
+    from quadshake_cli.analysis.exclusions import EXCLUSIONS_FILE, load_exclusion_rules
     from quadshake_cli.analysis.loader import load_sessions
     from quadshake_cli.analysis.metrics_cache import CACHE_FILE, MetricsCache
     from quadshake_cli.analysis.report import study_tables, write_tables
 
     clock = {} if timings is None else timings
+    if exclusions is None:
+        exclusions = load_exclusion_rules(Path(sessions_dir) / EXCLUSIONS_FILE)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     belief_paths: list[Path] = []
@@ -186,7 +192,7 @@ def analyze(
         if data.handshakes.empty:
             return
         t = time.perf_counter()
-        result.tables = study_tables(data.handshakes, data.subjects)
+        result.tables = study_tables(data.handshakes, data.subjects, exclusions)
         result.files.extend(write_tables(result.tables, out_dir))
         clock["tables"] = time.perf_counter() - t
 

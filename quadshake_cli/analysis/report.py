@@ -7,25 +7,44 @@ from pathlib import Path
 
 from quadshake_cli.analysis.cohort import metrics_by_category, optimized_parameters
 from quadshake_cli.analysis.correlation import correlation_table
+from quadshake_cli.analysis.exclusions import (
+    ExclusionRule,
+    apply_exclusions,
+    exclusions_table,
+    find_exclusions,
+)
+from quadshake_cli.analysis.mixed import mixed_model_table
 from quadshake_cli.analysis.passive import passive_table
+from quadshake_cli.analysis.per_subject import per_subject_table
 from quadshake_cli.analysis.render import to_latex, to_markdown
 from quadshake_cli.analysis.satisfaction import satisfaction_table
 from quadshake_cli.analysis.table import Table
+from quadshake_cli.analysis.torque import torque_table
 from quadshake_cli.analysis.validation import win_rate_table
 from quadshake_cli.analysis.within_subject import within_subject_table
 
 
-def study_tables(handshakes, subjects) -> list[Table]:
-    """Table II, Table III with its within-subject statistics, satisfaction, validation win rate,
-    passive vs active, correlation — in that order."""
+def study_tables(
+    handshakes, subjects, exclusions: list[ExclusionRule] | None = None
+) -> list[Table]:
+    """Table II, Table III (with the exclusions applied), the exclusions, with its within-subject
+    statistics and mixed models, both torque definitions, satisfaction, validation win rate, the
+    per-subject tests, passive vs active, correlation — in that order."""
+    rules = list(exclusions or [])
+    excluded = find_exclusions(handshakes, rules)
+    kept = apply_exclusions(handshakes, excluded)
     return [
         optimized_parameters(subjects),
-        metrics_by_category(handshakes),
-        within_subject_table(handshakes),
+        metrics_by_category(kept),
+        exclusions_table(excluded, rules),
+        within_subject_table(kept, subjects=subjects),
+        mixed_model_table(kept),
+        torque_table(kept),
         satisfaction_table(subjects),
         win_rate_table(handshakes),
+        per_subject_table(handshakes, subjects),
         passive_table(handshakes),
-        correlation_table(handshakes, subjects),
+        correlation_table(kept, subjects),
     ]
 
 

@@ -99,7 +99,15 @@ def compare(handshakes, metric: str) -> WithinSubject:
     return WithinSubject(metric, n, chi2, p, w, post)
 
 
-def within_subject_table(handshakes, metrics: dict[str, str] | None = None) -> Table:
+def left_out_subjects(handshakes, metric: str) -> list[str]:
+    """Subjects with handshakes but without a value of `metric` in some category (a passive
+    optimum has no amplitude or frequency error; an exclusion removes the metric): not tested."""
+    kept = set(category_means(handshakes, metric).index.astype(str))
+    return sorted(set(handshakes["subject"].astype(str)) - kept)
+
+
+def within_subject_table(handshakes, metrics: dict[str, str] | None = None, subjects=None) -> Table:
+    """subjects (optional): the subjects table, to name those with a passive optimum."""
     metrics = dict(s.METRICS if metrics is None else metrics)
     short = {c: s.CATEGORY_LABELS[c].split()[0][0] for c in s.CATEGORIES}  # L, T, O
     pair_cols = [f"{short[a]}–{short[b]} p_Holm (r)" for a, b in PAIRS]
@@ -120,15 +128,33 @@ def within_subject_table(handshakes, metrics: dict[str, str] | None = None) -> T
                 *cells,
             )
         )
+    notes = [
+        "Per-subject means per category; subjects missing a category are left out. "
+        "Post-hoc: Wilcoxon signed-rank, Holm-corrected over the three pairs; r is the "
+        "matched-pairs rank-biserial correlation (positive: first category larger). "
+        "L = learning, T = testing, O = optimized.",
+    ]
+    for metric, label in metrics.items():
+        out = left_out_subjects(handshakes, metric)
+        if out:
+            notes.append(f"{label}: left out {len(out)} subject(s) ({', '.join(out)}).")
+    if subjects is not None:
+        from quadshake_cli.analysis.per_subject import passive_optimum_subjects
+
+        passive = passive_optimum_subjects(subjects)
+        notes.append(
+            f"Subjects with a passive optimum: {len(passive)}"
+            + (
+                f" ({', '.join(passive)}): no amplitude/frequency error for their optimized "
+                "handshakes."
+                if passive
+                else "."
+            )
+        )
     return Table(
         key="within_subject",
         title="Within-subject comparison across categories (Friedman, Wilcoxon post-hoc)",
         columns=("Metric", "n", "Friedman χ²", "p", "Kendall's W", *pair_cols),
         rows=tuple(rows),
-        notes=(
-            "Per-subject means per category; subjects missing a category are left out. "
-            "Post-hoc: Wilcoxon signed-rank, Holm-corrected over the three pairs; r is the "
-            "matched-pairs rank-biserial correlation (positive: first category larger). "
-            "L = learning, T = testing, O = optimized.",
-        ),
+        notes=tuple(notes),
     )

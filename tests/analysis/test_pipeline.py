@@ -77,3 +77,44 @@ def test_figures_drawn_by_workers_are_the_same_files_and_numbers(result, session
     a = pd.read_csv(out / "handshakes.csv").drop(columns="csv")
     b = pd.read_csv(tmp_path / "pooled" / "handshakes.csv").drop(columns="csv")
     pd.testing.assert_frame_equal(a, b)
+
+
+@pytest.mark.filterwarnings("ignore::statsmodels.tools.sm_exceptions.ConvergenceWarning")
+def test_analyze_writes_the_per_subject_mixed_torque_and_exclusion_tables(tmp_path):
+    import statsmodels.formula.api as smf
+    from scipy.stats import wilcoxon
+
+    root = tmp_path / "sessions"
+    write_synthetic_study(root, 4, np.random.default_rng(6), training_pairs=3, validation_pairs=3)
+    (root / "exclusions.yaml").write_text(
+        "dtw_m:\n  - subjects: ['02']\n    reason: drifted away from the paw\n"
+    )
+    res = analyze(root, tmp_path / "out", include_pilot=True, workers=1, figures=False)
+    tables = {t.key: t for t in res.tables}
+    assert tables["exclusions"].rows == (("DTW [m]", "02", "drifted away from the paw"),)
+    md = (tmp_path / "out" / "tables.md").read_text()
+    for title in ("Mixed-effects", "Choice shares per subject", "two readings", "Exclusions"):
+        assert title in md
+    csv = pd.read_csv(tmp_path / "out" / "handshakes.csv", dtype={"subject": str})
+    assert {"mean_abs_torque_nm", "abs_mean_torque_nm"} <= set(csv.columns)
+    assert csv.loc[csv["subject"] == "02", "dtw_m"].notna().all()  # the CSV keeps every value
+    # the mixed model of DTW, refitted here on the CSV without subject 02
+    kept = csv[(csv["subject"] != "02") & np.isfinite(csv["dtw_m"])].copy()
+    kept["passive"] = kept["is_passive"].astype(float)
+    formula = "dtw_m ~ C(category, Treatment('learning')) + amplitude_cm + frequency_hz + stiffness"
+    if 0 < kept["passive"].mean() < 1:
+        formula += " + passive"
+    direct = smf.mixedlm(formula, kept, groups=kept["subject"]).fit(reml=True)
+    estimate = direct.fe_params["C(category, Treatment('learning'))[T.optimized]"]
+    row = next(r for r in tables["mixed"].rows if r[0] == "DTW [m]")
+    assert row[1] == f"{len(kept)} / 3" and row[4].startswith(f"{estimate:.2f} [")
+    # the per-subject validation test, redone on the CSV
+    subjects = pd.read_csv(tmp_path / "out" / "subjects.csv", dtype={"subject": str})
+    shares = subjects["validation_wins"] / subjects["validation_pairs"]
+    d = (shares - 0.5)[shares != 0.5]
+    row = tables["per_subject"].rows[0]
+    if len(d) >= 2:
+        from quadshake_cli.analysis.table import fmt_p
+
+        assert row[5] == fmt_p(float(wilcoxon(d).pvalue))
+    assert row[1] == "4"

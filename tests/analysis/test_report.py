@@ -10,9 +10,13 @@ def test_every_table_is_written_as_markdown_and_latex(study, tmp_path):
     assert keys == [
         "table2",
         "table3",
+        "exclusions",
         "within_subject",
+        "mixed",
+        "torque",
         "satisfaction",
         "validation",
+        "per_subject",
         "passive",
         "correlation",
     ]
