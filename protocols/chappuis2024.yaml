@@ -60,4 +60,5 @@ learner:
   equal_answers: ignore      # ignore | weak, how "about equal" answers enter the belief
   optimum: candidates        # candidates (the paper) | continuous (ideal-point model only)
   sampler: resample_move     # resample_move (100 short chains, 2000 MH steps/update, closer to the
-                             #   exact posterior) | single_chain (APReL's chain, bit-identical to it)
+                             #   exact posterior) | single_chain (APReL's chain as we transcribed it:
+                             #   bit-identical to our own transcription, learning/reference.py)
