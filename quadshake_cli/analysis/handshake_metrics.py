@@ -40,6 +40,8 @@ METRIC_KEYS = (
     "plv",
     "plv_phase_rad",
     "plv_source",
+    "plv_hand",
+    "plv_hand_phase_rad",
     "hand_amplitude_m",
     "hand_frequency_hz",
     "mean_abs_torque_nm",
@@ -105,8 +107,9 @@ def handshake_metrics(frame, fs: float = 1000.0, is_passive: bool | None = None)
     is_passive: whether the handshake was passive (a = f = 0); None infers it from the commanded
     trajectory (peak-to-peak below 0.1 mm). Passive handshakes get NaN amplitude/frequency errors.
     Keys are METRIC_KEYS: amplitudes m, frequencies Hz, errors %, DTW m (and its path length in
-    cells and D/|P| in m), PLV with ψ in rad and its source ("hand" where the hand's motion is known,
-    else "foot"), torque N·m (mean_abs_torque_nm = Σ_j mean|τ_j|, abs_mean_torque_nm = Σ_j |mean τ_j|),
+    cells and D/|P| in m), PLV with ψ in rad of the commanded vs the measured foot (plv_source
+    "foot", on every backend) and plv_hand / plv_hand_phase_rad of the commanded foot vs the hand's
+    own motion (NaN where it is unknown, e.g. on a real Go1), torque N·m (mean_abs_torque_nm = Σ_j mean|τ_j|, abs_mean_torque_nm = Σ_j |mean τ_j|),
     power W. Raises RecordingError when the frame cannot be analysed.
     """
     optional = ("t_s", *RATE_COLUMNS)
@@ -135,15 +138,17 @@ def handshake_metrics(frame, fs: float = 1000.0, is_passive: bool | None = None)
     errors = m.handshake_errors(intended, measured, passive)
     cost, length = m.dtw_with_length(z_d, z)
     hand_known = bool(np.all(np.isfinite(hand)))
-    human = hand if hand_known else z
-    plv_value, psi = m.plv(z_d, human, fs)
+    # PLV from what a real robot measures too: the commanded vs the measured foot. The hand's own
+    # motion (known in simulation only) gives plv_hand, a separate column.
+    plv_value, psi = m.plv(z_d, z, fs)
+    nan = float("nan")
+    plv_hand, psi_hand = m.plv(z_d, hand, fs) if hand_known else (nan, nan)
     hand_osc = m.oscillation(hand, fs) if hand_known else None
     power = float("nan")
     if all(c in frame.columns for c in RATE_COLUMNS):
         dq = window(*RATE_COLUMNS)
         if np.all(np.isfinite(dq)):
             power = m.mean_abs_power(tau, dq)
-    nan = float("nan")
     return {
         "shaking_s": n / fs,
         "is_passive_measured": inferred,
@@ -163,7 +168,9 @@ def handshake_metrics(frame, fs: float = 1000.0, is_passive: bool | None = None)
         "dtw_mean_m": cost / length,
         "plv": plv_value,
         "plv_phase_rad": psi,
-        "plv_source": "hand" if hand_known else "foot",
+        "plv_source": "foot",
+        "plv_hand": plv_hand,
+        "plv_hand_phase_rad": psi_hand,
         "hand_amplitude_m": hand_osc.amplitude_m if hand_osc else nan,
         "hand_frequency_hz": hand_osc.frequency_hz if hand_osc else nan,
         "mean_abs_torque_nm": m.mean_abs_torque(tau),

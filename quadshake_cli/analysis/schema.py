@@ -39,6 +39,7 @@ EXTRA_METRICS = {
     "frequency_error_signed_pct": "Signed frequency error [%]",
     "dtw_mean_m": "DTW / |P| [m]",
     "plv_phase_rad": "PLV phase ψ [rad]",
+    "plv_hand": "PLV vs the hand's own motion (simulation only)",
     "abs_mean_torque_nm": "Torque Σ |mean τ| [N·m]",
     "mean_abs_power_w": "Mean power [W]",
 }

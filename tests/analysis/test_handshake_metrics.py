@@ -32,8 +32,11 @@ def test_synchronous_handshake_with_a_larger_hand_motion():
     assert r["amplitude_error_signed_pct"] == pytest.approx(100 * (expected / 0.035 - 1), abs=3)
     assert r["frequency_error_pct"] < 0.5
     assert not r["frequency_flag"]
-    assert r["plv_source"] == "hand"
-    assert r["plv"] > 0.99 and r["plv_phase_rad"] == pytest.approx(0.3, abs=0.03)
+    # PLV: commanded vs measured foot, the signals a real Go1 has too; the hand's is separate
+    assert r["plv_source"] == "foot"
+    measured_lag = -np.angle(w + (1 - w) * (0.05 / 0.035) * np.exp(-0.3j))
+    assert r["plv"] > 0.99 and r["plv_phase_rad"] == pytest.approx(measured_lag, abs=0.03)
+    assert r["plv_hand"] > 0.99 and r["plv_hand_phase_rad"] == pytest.approx(0.3, abs=0.03)
     assert r["hand_amplitude_m"] == pytest.approx(0.05, rel=0.03)
     assert r["dtw_path_length"] >= 3000
     assert r["dtw_mean_m"] == pytest.approx(r["dtw_m"] / r["dtw_path_length"])
@@ -70,13 +73,21 @@ def test_explicit_passive_flag_overrides_inference():
     )
 
 
-def test_unknown_hand_uses_the_measured_foot_for_plv():
-    rng = np.random.default_rng(4)
-    r = handshake_metrics(
-        synthetic_frame(3.0, 2.0, 100.0, ToyHand(0.03, 2.0), rng, hand_known=False)
+def test_plv_is_the_same_whether_the_hand_is_known_or_not():
+    """Simulation (hand known) and a Go1 (hand unknown) get PLV from the same signals."""
+    known = handshake_metrics(
+        synthetic_frame(3.0, 2.0, 100.0, ToyHand(0.03, 2.0, 0.8), np.random.default_rng(4))
     )
-    assert r["plv_source"] == "foot"
-    assert math.isnan(r["hand_amplitude_m"])
+    unknown = handshake_metrics(
+        synthetic_frame(
+            3.0, 2.0, 100.0, ToyHand(0.03, 2.0, 0.8), np.random.default_rng(4), hand_known=False
+        )
+    )
+    assert unknown["plv_source"] == known["plv_source"] == "foot"
+    assert unknown["plv"] == known["plv"] and unknown["plv_phase_rad"] == known["plv_phase_rad"]
+    assert math.isnan(unknown["hand_amplitude_m"]) and math.isnan(unknown["plv_hand"])
+    assert abs(known["plv_hand_phase_rad"] - 0.8) < 0.05  # the hand lags by its own 0.8 rad
+    assert abs(known["plv_phase_rad"]) < abs(known["plv_hand_phase_rad"])  # the foot lags less
 
 
 def test_csv_written_by_recording_round_trips(tmp_path):
