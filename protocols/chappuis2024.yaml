@@ -49,6 +49,9 @@ grasp:
   nominal_window_s: 1.0      # s, nominal torques averaged while waiting
   settle_s: 1.0              # s, ignore torques this long after the paw reaches its pose
   debounce_s: 0.02           # s, the condition must hold this long
+  ratio_floor_nm: 0.3        # N·m, least rise over |τ_nom| (waiting torques are 0.2–0.7 N·m, so 150 %
+                             #   alone is 0.1–0.35 N·m): 0 = the paper's rule; 0.3 from bench/bench_grasp.py
+                             #   (no false trip at 0.2 N·m correlated tauEst noise, +25 ms latency)
 
 learner:
   model: linear              # linear (the paper, APReL) | ideal_point

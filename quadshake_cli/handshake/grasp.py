@@ -4,6 +4,9 @@ The paper's rule: a grasp is detected when at least 2 of the 3 FR joint torques 
 nominal (waiting) values. Nominal torques are the mean over ``nominal_window_s`` after ``settle_s`` of
 waiting. The condition must hold for ``debounce_s``.
 
+The ratio rule may require a least absolute rise, ``ratio_floor_nm``: |τ| > max(threshold·|τ_nom|,
+|τ_nom| + floor), so that small waiting torques do not make torque noise a grasp.
+
 The "ratio" rule is blind to pushes that unload gravity (they lower |τ|); the "deviation" rule,
 |τ − τ_nom| > (threshold − 1)·|τ_nom| + floor, trips on both.
 """
@@ -50,8 +53,9 @@ class GraspDetector:
         s = self.settings
         count = 0
         if s.detector == "ratio":
+            floor = s.ratio_floor_nm
             for value, nom in zip(tau, nominal, strict=True):
-                if abs(value) > s.threshold * abs(nom):
+                if abs(value) > max(s.threshold * abs(nom), abs(nom) + floor):
                     count += 1
         else:
             margin = s.threshold - 1.0

@@ -35,7 +35,10 @@ class GraspSettings:
     (threshold − 1)·|τ_nom| + floor_nm, which also sees pushes that unload gravity);
     min_joints: of the 3 FR joints; nominal_window_s: s of waiting averaged into τ_nom;
     settle_s: s ignored after waiting starts; debounce_s: s the condition must hold;
-    floor_nm: N·m added to the deviation threshold against torque noise.
+    floor_nm: N·m added to the deviation threshold against torque noise;
+    ratio_floor_nm: N·m, the least rise over |τ_nom| the ratio rule accepts (|τ| > max(threshold·
+    |τ_nom|, |τ_nom| + ratio_floor_nm)): with waiting torques of 0.2–0.7 N·m, 150 % alone is a
+    rise of 0.1–0.35 N·m, within a real tauEst's noise (bench/bench_grasp.py).
     """
 
     detector: str = "ratio"
@@ -45,3 +48,4 @@ class GraspSettings:
     settle_s: float = 1.0
     debounce_s: float = 0.02
     floor_nm: float = 0.05
+    ratio_floor_nm: float = 0.0

@@ -304,6 +304,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         settle_s=gr.number("settle_s", 1.0, unit="s", low=0, high=10),
         debounce_s=gr.number("debounce_s", 0.02, unit="s", low=0, high=1),
         floor_nm=gr.number("floor_nm", 0.05, unit="N·m", low=0, high=5),
+        ratio_floor_nm=gr.number("ratio_floor_nm", 0.0, unit="N·m", low=0, high=5),
     )
     gr.finish()
 

@@ -65,3 +65,22 @@ def test_ratio_rule_is_blind_to_an_unloading_push_and_deviation_rule_sees_it():
 def test_unknown_detector_is_refused():
     with pytest.raises(ValueError, match="detector"):
         GraspDetector(GraspSettings(detector="psychic"), 0.001)
+
+
+def test_a_ratio_floor_requires_a_least_absolute_rise():
+    nominal = (0.7, 0.4, 0.2)  # N·m, like the simulated paw's waiting torques
+    rise = (0.7, 0.4 * 1.6, 0.2 * 1.6)  # thigh and calf at 160 %: +0.24 and +0.12 N·m
+    plain = GraspDetector(GraspSettings(settle_s=0.0, nominal_window_s=0.01), 0.001)
+    floored = GraspDetector(
+        GraspSettings(settle_s=0.0, nominal_window_s=0.01, ratio_floor_nm=0.3), 0.001
+    )
+    for det in (plain, floored):
+        for _ in range(10):
+            det.feed(nominal)
+        assert det.ready
+    assert plain.over(rise) == 2 and floored.over(rise) == 0
+    big = (0.7 + 0.5, 0.4 + 0.35, 0.2 + 0.31)  # each joint more than 0.3 N·m up
+    assert floored.over(big) == 3
+    # on the hip 150 % (1.05 N·m) is the higher bar than 0.7 + 0.3: the floor changes nothing
+    for hip, expected in ((1.02, 0), (1.06, 1)):
+        assert floored.over((hip, 0.4, 0.2)) == plain.over((hip, 0.4, 0.2)) == expected

@@ -83,6 +83,11 @@ class SimRobot:
     restore), so those steps are copied into the Recording instead of simulated again: the
     Recording is the same, the rule and the nominal torques are the same numbers. Default: on
     with restore_between unless running in real time (a viewer would see the wait skipped).
+    tau_noise_nm: std (N·m) of white Gaussian noise on each FR joint's torque *estimate*, quantized
+    to the Go1's 1/256 N·m (its tauEst): the grasp detector and the recorded tau see the estimate,
+    the physics gets the commanded torque. 0 (default) records the commanded torque as before.
+    tau_noise_corr_s: the noise's correlation time (s; 0 = white), see TorqueEstimate.
+    A noisy estimate differs per wait, so it turns the ready snapshot off.
     """
 
     def __init__(
@@ -101,7 +106,15 @@ class SimRobot:
         tilt_limit_deg: float = 15.0,
         urdf: Path | None = None,
         ready_snapshot: bool | None = None,
+        tau_noise_nm: float = 0.0,
+        tau_noise_corr_s: float = 0.0,
     ) -> None:
+        if not (math.isfinite(tau_noise_nm) and 0.0 <= tau_noise_nm <= 5.0):
+            raise ValueError(f"tau_noise_nm = {tau_noise_nm!r} N·m, expected 0–5 N·m")
+        if not (math.isfinite(tau_noise_corr_s) and 0.0 <= tau_noise_corr_s <= 10.0):
+            raise ValueError(f"tau_noise_corr_s = {tau_noise_corr_s!r} s, expected 0–10 s")
+        self.tau_noise_nm = float(tau_noise_nm)
+        self.tau_noise_corr_s = float(tau_noise_corr_s)
         self.controller = controller or ControllerSettings()
         self.grasp = grasp or GraspSettings()
         self.return_s = return_s
@@ -115,7 +128,7 @@ class SimRobot:
         self.restore_between = restore_between
         self.ready_snapshot = (
             (restore_between and not self.realtime) if ready_snapshot is None else ready_snapshot
-        )
+        ) and self.tau_noise_nm == 0.0
         self.tilt_limit_rad = math.radians(tilt_limit_deg)
         self._urdf = urdf
         self._world: SimWorld | None = None
@@ -336,6 +349,9 @@ class SimRobot:
         support = tuple((i, q_sit[i], lim[i]) for i in range(3, 12))
         axis_fixed: tuple[float, float] | None = None
         log = self.command_log
+        noise = None
+        if self.tau_noise_nm > 0:
+            noise = TorqueEstimate(self.tau_noise_nm, self.rng, self.tau_noise_corr_s, dt)
         wait_target = sm.target()  # constant while waiting
         roll = roll0
         while True:
@@ -362,8 +378,8 @@ class SimRobot:
             target = wait_target if state == WAITING else sm.target()
             p_d = target.p_d
             out = cartesian_pd(q_fr, dq_fr, p_d, target.stiffness, ctrl)
-            tq = out.tau
-            tau = [tq[0], tq[1], tq[2]]
+            tau = [out.tau[0], out.tau[1], out.tau[2]]
+            tq = out.tau if noise is None else noise.estimate(out.tau)  # what the drivers report
             for i, q_t, lm in support:  # posture.joint_pd, inlined: this runs every millisecond
                 s = states[i]
                 t = kp_s * (q_t - s[0]) - kd_s * s[1]
@@ -503,6 +519,58 @@ class SimRobot:
         hx, hy, hz = HIP_ORIGIN_M["FR"]
         b = (hx + p_leg[0], hy + p_leg[1], hz + p_leg[2])
         return tuple(origin[i] + sum(rot[i][j] * b[j] for j in range(3)) for i in range(3))  # type: ignore[return-value]
+
+
+class TorqueEstimate:
+    """The Go1's tauEst as the simulator models it: the commanded torque plus Gaussian noise of
+    std sigma_nm (N·m) per joint, white (corr_s = 0) or first-order low-passed with correlation
+    time corr_s (s), quantized to 1/256 N·m (docs/specs/go1-lowlevel-udp.md). The real estimate's
+    spectrum is not documented; both shapes bracket it. Draws come in blocks from a Generator
+    derived from rng; dt_s: the control period (s)."""
+
+    QUANTUM_NM = 1.0 / 256.0
+    BLOCK = 4096
+
+    def __init__(
+        self, sigma_nm: float, rng: np.random.Generator, corr_s: float = 0.0, dt_s: float = 1e-3
+    ) -> None:
+        self.sigma_nm = sigma_nm
+        self._rng = np.random.default_rng(rng.integers(2**63))
+        self._a = math.exp(-dt_s / corr_s) if corr_s > 0 else 0.0
+        self._last = self._rng.normal(0.0, sigma_nm, 3)
+        self._block: list[list[float]] = []
+        self._i = 0
+
+    def noise(self, n: int) -> np.ndarray:
+        """The next n noise samples, (n, 3) N·m (unquantized)."""
+        a = self._a
+        e = self._rng.normal(0.0, self.sigma_nm * math.sqrt(1.0 - a * a), (n, 3))
+        if a == 0.0:
+            return e
+        from scipy.signal import lfilter
+
+        out, _ = lfilter([1.0], [1.0, -a], e, axis=0, zi=(a * self._last)[None, :])
+        self._last = out[-1].copy()
+        return out
+
+    def estimate(self, tau: tuple[float, float, float]) -> tuple[float, float, float]:
+        """One step's estimate of the commanded torques tau (N·m)."""
+        if self._i >= len(self._block):
+            self._block = self.noise(self.BLOCK).tolist()
+            self._i = 0
+        n = self._block[self._i]
+        self._i += 1
+        q = self.QUANTUM_NM
+        return (
+            round((tau[0] + n[0]) / q) * q,
+            round((tau[1] + n[1]) / q) * q,
+            round((tau[2] + n[2]) / q) * q,
+        )
+
+    def estimates(self, tau: np.ndarray) -> np.ndarray:
+        """The estimates of a whole (n, 3) torque trace (N·m), as estimate() would give them."""
+        q = self.QUANTUM_NM
+        return np.round((np.asarray(tau, float) + self.noise(len(tau))) / q) * q
 
 
 def _matrix(x: float, y: float, z: float, w: float) -> tuple[float, ...]:
