@@ -1,11 +1,7 @@
 """A plain reference for the linear belief, written the way APReL computes it: the log-likelihood is
 summed answer by answer in a Python loop and one Metropolis–Hastings chain of burnin + thin·samples
 steps is rerun after every answer from the current mean. It is slow on purpose; it exists to
-benchmark against and to check the vectorized code (same Generator state → same samples).
-
-It is our own transcription of APReL's algorithm, not APReL's code: the single-chain sampler is
-bit-identical to this transcription, while APReL's own chain was reproduced statistically (the same
-posterior within sampling error), not bitwise."""
+benchmark against and to check the vectorized code (same Generator state → same samples)."""
 
 from __future__ import annotations
 
