@@ -112,6 +112,7 @@ class ListeningRobot:
         )
 
 
+@pytest.mark.slow
 def test_twenty_five_subjects_of_the_papers_protocol_each_meet_six_distinct_pairs(tmp_path):
     """Edge optima are common with the linear learner: none may lose a validation pair."""
     from quadshake_cli.study.records import SessionRecords
