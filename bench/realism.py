@@ -92,26 +92,28 @@ def bootstrap(
     return estimate, float(low), float(high)
 
 
-def _by_subject(frame: pd.DataFrame) -> dict[str, pd.DataFrame]:
-    return {sid: part for sid, part in frame.groupby("subject")}
-
-
 def figures(hs: pd.DataFrame, subjects: pd.DataFrame) -> dict[str, Callable[[list[str]], float]]:
     """name → statistic over a (resampled) list of subject ids."""
     from quadshake_cli.analysis.passive import mixed_pairs
     from quadshake_cli.analysis.per_subject import validation_share_test
 
-    hs_of = _by_subject(hs)
     sub = subjects.set_index("subject")
     val = validation_share_test(hs).shares
     frame, chose = mixed_pairs(hs)
     passive_of = {sid: chose[(frame["subject"] == sid).to_numpy()] for sid in sub.index}
 
     def table3(metric: str, category: str):
+        # mean over the handshakes of the (resampled) subjects: per-subject sums and counts
+        part = hs[hs["category"] == category]
+        values = part[metric].astype(float)
+        ok = values.notna()
+        sums = values[ok].groupby(part.loc[ok, "subject"]).sum()
+        counts = values[ok].groupby(part.loc[ok, "subject"]).count()
+
         def stat(ids):
-            parts = [hs_of[i] for i in ids if i in hs_of]
-            values = pd.concat(parts)
-            return float(values.loc[values["category"] == category, metric].mean())
+            total = float(sum(sums.get(i, 0.0) for i in ids))
+            n = int(sum(counts.get(i, 0) for i in ids))
+            return total / n if n else float("nan")
 
         return stat
 
