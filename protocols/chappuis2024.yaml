@@ -33,6 +33,9 @@ validation:
     amplitude_cm: 2.0        # cm, ± on the optimum
     frequency_hz: 0.5        # Hz, ±
     stiffness: 40.0          # N/m, ±
+  at_edge: inward            # inward | clip: a change leaving the range goes inward by 2δ, or is
+                             #   clipped to the edge (docs/paper.md); a passive optimum starts
+                             #   from the gentlest active handshake (a_min, f_min, k)
 
 controller:
   rate_hz: 1000              # Hz, control loop
@@ -46,6 +49,9 @@ grasp:
   nominal_window_s: 1.0      # s, nominal torques averaged while waiting
   settle_s: 1.0              # s, ignore torques this long after the paw reaches its pose
   debounce_s: 0.02           # s, the condition must hold this long
+  ratio_floor_nm: 0.3        # N·m, least rise over |τ_nom| (waiting torques are 0.2–0.7 N·m, so 150 %
+                             #   alone is 0.1–0.35 N·m): 0 = the paper's rule; 0.3 from bench/bench_grasp.py
+                             #   (no false trip at 0.2 N·m correlated tauEst noise, +25 ms latency)
 
 learner:
   model: linear              # linear (the paper, APReL) | ideal_point
@@ -57,4 +63,5 @@ learner:
   equal_answers: ignore      # ignore | weak, how "about equal" answers enter the belief
   optimum: candidates        # candidates (the paper) | continuous (ideal-point model only)
   sampler: resample_move     # resample_move (100 short chains, 2000 MH steps/update, closer to the
-                             #   exact posterior) | single_chain (APReL's chain, bit-identical to it)
+                             #   exact posterior) | single_chain (APReL's chain as we transcribed it:
+                             #   bit-identical to our own transcription, learning/reference.py)

@@ -14,6 +14,7 @@ from typing import Any
 
 from quadshake_cli.handshake.params import ParameterRanges, Range
 from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
+from quadshake_cli.handshake.validation_rule import AT_EDGE_RULES
 from quadshake_cli.paths import protocols_dir
 
 DEFAULT_PROTOCOL = "chappuis2024"
@@ -153,6 +154,7 @@ class Protocol:
     source: str = "<memory>"
     sha256: str = ""
     mapping: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    validation_at_edge: str = "inward"
 
     @property
     def n_candidates(self) -> int:
@@ -328,6 +330,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         raise val.fail(
             "pairs", vpairs, f"at most {2 * len(perturbations)} (± for each perturbed parameter)"
         )
+    at_edge = val.choice("at_edge", AT_EDGE_RULES, "inward")
     val.finish()
 
     ctl = top.section("controller")
@@ -360,6 +363,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         settle_s=gr.number("settle_s", 1.0, unit="s", low=0, high=10),
         debounce_s=gr.number("debounce_s", 0.02, unit="s", low=0, high=1),
         floor_nm=gr.number("floor_nm", 0.05, unit="N·m", low=0, high=5),
+        ratio_floor_nm=gr.number("ratio_floor_nm", 0.0, unit="N·m", low=0, high=5),
     )
     gr.finish()
 
@@ -395,6 +399,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         counterbalance=counterbalance,
         ratings=tuple(ratings),
         validation_pairs=vpairs,
+        validation_at_edge=at_edge,
         perturbations=perturbations,
         controller=controller,
         grasp=grasp,
