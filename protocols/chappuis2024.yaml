@@ -29,6 +29,7 @@ optimized:
 
 validation:
   pairs: 6                   # count, optimized vs one parameter perturbed
+  blind: true                # the operator's screen does not say which side is the optimum
   perturbations:
     amplitude_cm: 2.0        # cm, ± on the optimum
     frequency_hz: 0.5        # Hz, ±

@@ -95,7 +95,12 @@ def _responder(env: Environment, virtual_subject: int | None, no_input: bool, pr
 def _run(env: Environment, runner, records) -> None:
     from quadshake_cli.cli.session_screen import SessionScreen
 
-    with SessionScreen(env.err()) as screen:
+    import contextlib
+
+    close_keys = getattr(runner.responder, "close", None)
+    with SessionScreen(env.err()) as screen, contextlib.ExitStack() as stack:
+        if close_keys is not None:
+            stack.callback(close_keys)  # the terminal gets its echo back, even after a fault
         runner.view = screen
         session = runner.run()
     from quadshake_cli.study.session import handshake_from

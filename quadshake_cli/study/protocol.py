@@ -146,6 +146,8 @@ class Protocol:
     controller: ControllerSettings
     grasp: GraspSettings
     learner: dict[str, Any]
+    #: validation.blind: the operator's screen does not show which side of a pair is the optimum
+    blind_validation: bool = True
     source: str = "<memory>"
     sha256: str = ""
     mapping: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
@@ -279,6 +281,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         raise val.fail(
             "pairs", vpairs, f"at most {2 * len(perturbations)} (± for each perturbed parameter)"
         )
+    blind = val.boolean("blind", True)
     val.finish()
 
     ctl = top.section("controller")
@@ -340,6 +343,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
         controller=controller,
         grasp=grasp,
         learner=learner,
+        blind_validation=blind,
         source=source,
         sha256=sha256,
         mapping=data,

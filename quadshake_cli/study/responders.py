@@ -7,7 +7,9 @@ command (r replay, u undo, p pause, q stop). The runner interprets the key.
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Iterator
+import queue
+import threading
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import IO, Protocol
 
@@ -24,13 +26,15 @@ INTERRUPT = "\x03"  # Ctrl-C in raw mode
 
 @dataclass(frozen=True)
 class Question:
-    """What the subject is asked. kind: "pair" or "rating"; trial: e.g. T03; phase: a study phase;
-    handshakes: slot → Handshake (A and B for a pair, O for the optimized one)."""
+    """What the subject is asked. kind: "pair", "rating" or "pause"; trial: e.g. T03; phase: a
+    study phase; handshakes: slot → Handshake (A and B for a pair, O for the optimized one);
+    can_undo: whether `u` (take the previous answer back) is offered."""
 
     kind: str
     trial: str
     phase: str
     handshakes: dict[str, Handshake]
+    can_undo: bool = True
 
     @property
     def keys(self) -> dict[str, str]:
@@ -38,7 +42,24 @@ class Question:
         if self.kind == "pause":
             return {}
         answers = PAIR_KEYS if self.kind == "pair" else RATING_KEYS
-        return {**answers, **COMMAND_KEYS}
+        commands = {k: v for k, v in COMMAND_KEYS.items() if k != "u" or self.can_undo}
+        return {**answers, **commands}
+
+    def key_help(self) -> str:
+        """The keys in words, for the operator's screen."""
+        return "  ".join(f"[{k}] {KEY_WORDS.get(v, v)}" for k, v in self.keys.items())
+
+
+#: What each key does, in the words the operator's screen uses.
+KEY_WORDS = {
+    "A": "A felt better",
+    "B": "B felt better",
+    "equal": "about equal",
+    "replay": "replay",
+    "undo": "undo the last answer",
+    "pause": "pause",
+    "stop": "stop (legs damp)",
+}
 
 
 class Responder(Protocol):
@@ -52,63 +73,197 @@ class Responder(Protocol):
 class KeyboardResponder:
     """The operator types the subject's choice, one keystroke (no Enter on a terminal).
 
-    stream: where keys come from (a terminal in raw mode, or any text stream in tests);
-    no_input: never read — fail with a clear message when an answer is needed.
+    stream: where keys come from — a terminal, or any text stream (a pipe, a file, a test's
+    StringIO); no_input: never read — fail with a clear message when an answer is needed.
+
+    On a terminal the keys are read all the time by a reader thread (echo off, nothing typed is
+    ever flushed), so `q` stops the robot while it moves (see `watch`). From any other stream the
+    keys are read one per question, in order, so a scripted `q` acts at its own question.
     """
 
     pilot = False
 
-    def __init__(self, stream: IO[str], no_input: bool = False, pilot: bool = False) -> None:
+    def __init__(
+        self,
+        stream: IO[str],
+        no_input: bool = False,
+        pilot: bool = False,
+        live: bool | None = None,
+    ) -> None:
         self.stream = stream
         self.no_input = no_input
         self.pilot = pilot
+        self.live = _is_terminal(stream) if live is None else live
+        self._reader: KeyReader | None = None
 
     def respond(self, question: Question) -> str:
+        """The next key typed (lower case; Ctrl-C and the end of input count as q). Keys that do
+        not answer `question` are returned too: the runner says why it refuses them."""
         if self.no_input:
             raise MissingAnswer(
                 f"{question.trial} needs an answer but --no-input was given "
                 "(use --virtual-subject SEED for an unattended session)"
             )
-        while True:
-            key = self.read_key()
-            if key == INTERRUPT:
-                return "q"
-            key = key.lower()
-            if not question.keys or key in question.keys:
-                return key
-            # Any other key asks again (the screen shows the keys).
+        key = self.reader().next_key() if self.live else self.read_key()
+        return "q" if key == INTERRUPT else key.lower()
 
     def read_key(self) -> str:
-        """One key; EOF counts as q (stop safely)."""
-        with _raw_terminal(self.stream):
-            while True:
-                ch = self.stream.read(1)
-                if ch == "":
-                    return "q"
-                if ch not in ("\n", "\r", " ", "\t"):
-                    return ch
+        """One key from a stream that is not a terminal; EOF counts as q (stop safely)."""
+        while True:
+            ch = self.stream.read(1)
+            if ch == "":
+                return "q"
+            if ch not in IGNORED:
+                return ch
+
+    # -- the terminal: keys read all the time -----------------------------------------------
+    def reader(self) -> KeyReader:
+        """The terminal's reader thread (started on first use, until close())."""
+        if self._reader is None:
+            self._reader = KeyReader(self.stream)
+            self._reader.start()
+        return self._reader
+
+    def watch(self, on_stop: Callable[[], None], on_key: Callable[[str], bool]):
+        """While the robot moves: `q` (or Ctrl-C as a byte, or the terminal hanging up) calls
+        on_stop() at once from the reader thread; `p` asks for a pause at the waiting pose (see
+        take_pause); any other key is reported through on_key(key) — from the reader thread — and
+        kept for the next question if on_key returns True. A no-op off a terminal."""
+        if not self.live or self.no_input:
+            return contextlib.nullcontext()
+        return self.reader().watching(on_stop, on_key)
+
+    @property
+    def stop_requested(self) -> bool:
+        """True once q was typed while the robot moved (the robot's stop() was called)."""
+        return self._reader is not None and self._reader.stop_requested
+
+    def take_pause(self) -> bool:
+        """True once after p was typed while the robot moved."""
+        if self._reader is None or not self._reader.pause_requested:
+            return False
+        self._reader.pause_requested = False
+        return True
+
+    def close(self) -> None:
+        """Stop the reader thread and give the terminal back as it was."""
+        if self._reader is not None:
+            self._reader.close()
+            self._reader = None
+
+    def __enter__(self) -> KeyboardResponder:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
-@contextlib.contextmanager
-def _raw_terminal(stream: IO[str]) -> Iterator[None]:
-    """Single keystrokes without Enter when the stream is a terminal; nothing otherwise."""
+IGNORED = ("\n", "\r", " ", "\t")
+STOP_KEYS = ("q", "Q", INTERRUPT)
+
+
+class KeyReader:
+    """Reads a terminal's keys in a thread of its own, from start() to close().
+
+    The terminal is put in non-canonical mode without echo once (TCSANOW: nothing typed is
+    flushed) and restored at close(); Ctrl-C still raises SIGINT. Keys queue up in order; while
+    `watching`, a stop key calls on_stop() in this thread, within one wake-up of the byte arriving.
+    """
+
+    def __init__(self, stream: IO[str]) -> None:
+        self.fd = stream.fileno()
+        self._keys: queue.SimpleQueue[str] = queue.SimpleQueue()
+        self._closing = threading.Event()
+        self._lock = threading.Lock()
+        self._on_stop: Callable[[], None] | None = None
+        self._on_key: Callable[[str], bool] | None = None
+        self._saved: list | None = None
+        self._thread = threading.Thread(target=self._run, name="quadshake-keys", daemon=True)
+        self.stop_requested = False
+        self.pause_requested = False
+
+    def start(self) -> None:
+        import termios
+
+        try:
+            self._saved = termios.tcgetattr(self.fd)
+            mode = termios.tcgetattr(self.fd)
+            mode[3] &= ~(termios.ECHO | termios.ICANON)  # lflag: no echo, one key at a time
+            mode[6][termios.VMIN], mode[6][termios.VTIME] = 1, 0
+            termios.tcsetattr(self.fd, termios.TCSANOW, mode)
+        except termios.error:
+            self._saved = None  # not a terminal after all: read the bytes as they come
+        self._thread.start()
+
+    def close(self) -> None:
+        self._closing.set()
+        self._thread.join(timeout=1.0)
+        if self._saved is not None:
+            import termios
+
+            with contextlib.suppress(termios.error):
+                termios.tcsetattr(self.fd, termios.TCSADRAIN, self._saved)
+            self._saved = None
+
+    def next_key(self) -> str:
+        """The oldest key not yet used, waiting for one if none is queued."""
+        return self._keys.get()
+
+    @contextlib.contextmanager
+    def watching(
+        self, on_stop: Callable[[], None], on_key: Callable[[str], bool]
+    ) -> Iterator[None]:
+        with self._lock:
+            self._on_stop, self._on_key = on_stop, on_key
+        try:
+            yield
+        finally:
+            with self._lock:
+                self._on_stop = self._on_key = None
+
+    def _run(self) -> None:
+        import os
+        import select
+
+        while not self._closing.is_set():
+            try:
+                ready, _, _ = select.select([self.fd], [], [], 0.05)
+                if not ready:
+                    continue
+                data = os.read(self.fd, 64)
+            except (OSError, ValueError):
+                data = b""
+            if not data:  # the terminal hung up: stop whatever moves, then answer q
+                self._typed("q")
+                return
+            for ch in data.decode("utf-8", errors="replace"):
+                if ch not in IGNORED:
+                    self._typed(ch)
+
+    def _typed(self, key: str) -> None:
+        with self._lock:
+            on_stop, on_key = self._on_stop, self._on_key
+        if on_stop is not None and key in STOP_KEYS:
+            if not self.stop_requested:
+                self.stop_requested = True
+                on_stop()
+            if on_key is not None:
+                on_key("q")
+            return
+        if on_stop is not None and key.lower() == "p":
+            self.pause_requested = True
+            if on_key is not None:
+                on_key("p")
+            return
+        if on_key is None or on_key(key):
+            self._keys.put(key)
+
+
+def _is_terminal(stream: IO[str]) -> bool:
     try:
-        is_tty = stream.isatty()
-        fd = stream.fileno() if is_tty else -1
+        return bool(stream.isatty()) and stream.fileno() >= 0
     except (AttributeError, OSError, ValueError):
-        is_tty, fd = False, -1
-    if not is_tty:
-        yield
-        return
-    import termios
-    import tty
-
-    saved = termios.tcgetattr(fd)
-    try:
-        tty.setcbreak(fd)
-        yield
-    finally:
-        termios.tcsetattr(fd, termios.TCSADRAIN, saved)
+        return False
 
 
 class VirtualSubject:

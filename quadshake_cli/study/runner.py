@@ -7,15 +7,18 @@ session makes the same choices the uninterrupted one would have made.
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
 
 from quadshake_cli import __version__
-from quadshake_cli.hal.robot import GraspTimeout, Robot
+from quadshake_cli.hal.robot import GraspTimeout, Robot, RobotFault
 from quadshake_cli.handshake.params import Handshake
 from quadshake_cli.study.candidates import make_candidates, validation_alternatives
 from quadshake_cli.study.errors import InterruptedSession
@@ -66,6 +69,12 @@ class Status:
     last_answer: str = ""
     keys: str = ""
     message: str = ""
+    #: a key typed while the robot moved, kept for the next question (shown as pending)
+    pending: str = ""
+    #: the handshake being performed is a replay (1, 2, …) of the pair; 0: its first time
+    replay: int = 0
+    #: validation answers are shown without saying which side was the optimum
+    blind: bool = False
 
 
 class SessionView(Protocol):
@@ -103,6 +112,7 @@ class SessionRunner:
         self.protocol: StudyProtocol | None = None
         self.learner: StudyLearner | None = None
         self.status: Status | None = None
+        self._screen_lock = threading.Lock()  # the key reader thread updates the screen too
 
     # --- creating and loading ---------------------------------------------------------------
     def start(
@@ -183,9 +193,16 @@ class SessionRunner:
 
     def _show(self, **changes: Any) -> None:
         assert self.status is not None
-        for key, value in changes.items():
-            setattr(self.status, key, value)
-        self.view.update(self.status)
+        with self._screen_lock:
+            for key, value in changes.items():
+                setattr(self.status, key, value)
+            self.view.update(self.status)
+
+    def resume_hint(self) -> str:
+        """The command that continues this subject, with the sessions folder when not the default."""
+        folder = self.records.path.parent
+        where = "" if folder == Path("sessions") else f" --sessions-dir {folder}"
+        return f"quadshake session resume {self.records.subject}{where}"
 
     # --- the run ----------------------------------------------------------------------------
     def run(self) -> Session:
@@ -196,20 +213,26 @@ class SessionRunner:
         robot = self.make_robot()
         try:
             with robot:
-                self._show(phase="preparing", robot_state="stand → sit → paw", message="")
-                robot.prepare()
+                self._show(
+                    phase="preparing",
+                    robot_state="standing up, sitting, raising the paw",
+                    message="",
+                )
+                with self._moving(robot):
+                    robot.prepare()
+                self._check_stop()
                 self._training(robot)
                 self._optimized(robot)
                 self._validation(robot)
                 robot.relax()
-        except InterruptedSession:
-            self._interrupted(robot, "operator stop")
+        except InterruptedSession as exc:
+            self._interrupted(robot, getattr(exc, "reason", "operator stop"))
             raise
         except KeyboardInterrupt:
             self._interrupted(robot, "Ctrl-C")
             raise InterruptedSession(
                 f"interrupted (Ctrl-C); records saved in {self.records.path}; "
-                f"continue with `quadshake session resume --subject {self.records.subject}`"
+                f"continue with `{self.resume_hint()}`"
             ) from None
         except BaseException as exc:
             self._interrupted(robot, f"{type(exc).__name__}: {exc}")
@@ -223,7 +246,12 @@ class SessionRunner:
             robot.stop()
         finally:
             self._event({"type": "interrupted", "reason": reason})
-            self._show(robot_state="damped", message=f"interrupted: {reason}", keys="")
+            self._show(
+                robot_state="stopped, legs damped",
+                message=f"interrupted ({reason}); continue with `{self.resume_hint()}`",
+                keys="",
+                pending="",
+            )
 
     # --- phase 1 ----------------------------------------------------------------------------
     def _training(self, robot: Robot) -> None:
@@ -243,12 +271,12 @@ class SessionRunner:
                 previous = training_id(n - 1)
                 self._event({"type": "undone", "trial": previous})
                 self._after_training_answer()
-                self._show(last_answer=f"{previous}: undone, asking again")
+                self._show(last_answer=f"{previous}: undone, asking it again")
                 n -= 1
                 continue
             self._event({"type": "answered", "trial": trial_id, "answer": answer})
             self._after_training_answer()
-            self._show(last_answer=f"{trial_id}: {answer}")
+            self._show(last_answer=f"{trial_id}: {_answer_words(answer)}")
             n += 1
 
     def _plan_training(self, n: int) -> Trial:
@@ -316,18 +344,15 @@ class SessionRunner:
         self._show(phase="optimized", trial=OPTIMIZED_ID, index=1, total=1)
         while True:
             self._perform_missing(robot, trial)
-            key = self._ask(Question("rating", trial.id, "optimized", trial.handshakes))
+            question = Question("rating", trial.id, "optimized", trial.handshakes, can_undo=False)
+            key = self._ask(question)
             if key in RATING_KEYS:
                 rating = RATING_KEYS[key]
                 self._event({"type": "answered", "trial": trial.id, "answer": rating})
-                self._show(last_answer=f"optimized: {rating}")
+                self._show(last_answer=f"{trial.id} (optimized handshake): {rating}")
                 return
             if key == "r":
                 self._replay(robot, trial)
-            elif key == "u":
-                self._show(
-                    message="nothing to undo here: the rating is the first answer of phase 2"
-                )
 
     # --- phase 3 ----------------------------------------------------------------------------
     def _validation(self, robot: Robot) -> None:
@@ -341,18 +366,23 @@ class SessionRunner:
             if trial.answer is not None:
                 n += 1
                 continue
-            self._show(phase="validation", trial=trial.id, index=n + 1, total=len(trials))
+            blind = self.protocol.blind_validation
+            self._show(
+                phase="validation", trial=trial.id, index=n + 1, total=len(trials), blind=blind
+            )
             answer = self._ask_pair(robot, trial, can_undo=n > 0)
             if answer == "undo":
                 previous = trials[n - 1].id
                 self._event({"type": "undone", "trial": previous})
-                self._show(last_answer=f"{previous}: undone, asking again")
+                self._show(last_answer=f"{previous}: undone, asking it again")
                 n -= 1
                 continue
             self._event({"type": "answered", "trial": trial.id, "answer": answer})
             won = answer == trial.plan["optimized_slot"]
-            self._show(last_answer=f"{trial.id}: {answer} ({'optimized' if won else 'perturbed'})")
+            side = "" if blind else f" ({'the optimum' if won else 'the perturbed one'})"
+            self._show(last_answer=f"{trial.id}: {_answer_words(answer)}{side}")
             n += 1
+        self._show(blind=False)
 
     def _plan_validation(self) -> None:
         assert self.protocol is not None
@@ -382,38 +412,100 @@ class SessionRunner:
         """Perform what is missing, then ask until a/b/= or undo; handles r, p, q."""
         while True:
             self._perform_missing(robot, trial)
-            key = self._ask(Question("pair", trial.id, trial.phase, trial.handshakes))
+            question = Question("pair", trial.id, trial.phase, trial.handshakes, can_undo=can_undo)
+            key = self._ask(question)
             if key in PAIR_KEYS:
                 return PAIR_KEYS[key]
             if key == "r":
                 self._replay(robot, trial)
             elif key == "u":
-                if can_undo:
-                    return "undo"
-                self._show(message="nothing to undo: this is the first question of the phase")
+                return "undo"
 
     def _ask(self, question: Question) -> str:
-        keys = "  ".join(f"[{k}] {v}" for k, v in question.keys.items())
-        asked = " · ".join(f"{slot}: {h.label()}" for slot, h in question.handshakes.items())
-        self._show(keys=keys, robot_state="waiting for the answer", slot="", handshake=asked)
+        """The first key that answers `question` (a wrong key is refused on screen); p pauses
+        until a key, q raises InterruptedSession."""
+        keys = question.key_help()
+        self._show(
+            keys=keys,
+            robot_state="still at the waiting pose, waiting for the answer",
+            slot="",
+            handshake=self._asked(question),
+            replay=0,
+        )
         while True:
             key = self.responder.respond(question)
+            self._show(pending="")
             if key == "p":
-                self._show(
-                    robot_state="paused at the waiting pose",
-                    message="paused: any key resumes, q stops",
-                )
-                key = self.responder.respond(Question("pause", question.trial, question.phase, {}))
-                self._show(message="")
+                key = self._pause(question.trial, question.phase)
+                self._show(robot_state="still at the waiting pose, waiting for the answer")
                 if key != "q":
                     continue
             if key == "q":
                 raise InterruptedSession(
                     f"stopped by the operator; records saved in {self.records.path}; continue with "
-                    f"`quadshake session resume --subject {self.records.subject}`"
+                    f"`{self.resume_hint()}`"
                 )
             if key in question.keys:
+                self._show(message="")
                 return key
+            self._show(message=f"'{key}' is not a key here, nothing was recorded; keys: {keys}")
+
+    def _asked(self, question: Question) -> str:
+        """The pair or the handshake in the question, in the screen's words (blind: no values)."""
+        if self.status is not None and self.status.blind and question.phase == "validation":
+            return "A and B (values hidden: blind validation)"
+        return " · ".join(f"{slot}: {h.label()}" for slot, h in question.handshakes.items())
+
+    def _pause(self, trial: str, phase: str) -> str:
+        """Hold at the waiting pose until a key; returns that key (q: the caller stops)."""
+        self._show(
+            robot_state="paused at the waiting pose",
+            message="paused: any key continues, q stops",
+            pending="",
+        )
+        key = self.responder.respond(Question("pause", trial, phase, {}))
+        self._show(message="")
+        return key
+
+    # --- keys typed while the robot moves ----------------------------------------------------
+    def _moving(self, robot: Robot):
+        """While the robot moves, q stops it at once (the responder's key reader calls stop())."""
+        watch = getattr(self.responder, "watch", None)
+        if watch is None:
+            return contextlib.nullcontext()
+        return watch(robot.stop, self._typed_while_moving)
+
+    def _typed_while_moving(self, key: str) -> bool:
+        """Show a key typed during a motion (reader thread); True keeps it for the next question."""
+        assert self.status is not None
+        trial = self.status.trial or "the first question"
+        if key == "q":
+            self._show(message="q: stopping now — the legs are damped", pending="")
+            return False
+        if key == "p":
+            self._show(message="p: the robot pauses at the waiting pose when this handshake ends")
+            return False
+        kind = "rating" if self.status.phase == "optimized" else "pair"
+        question = Question(kind, trial, self.status.phase, {}, can_undo=True)
+        if key.lower() in question.keys:
+            word = question.keys[key.lower()]
+            self._show(
+                pending=f"{key.lower()} ({word}), typed during the handshake: it answers {trial} "
+                "when the robot is back (it can be undone with u)",
+            )
+            return True
+        self._show(message=f"'{key}' is not a key here (typed during the handshake), ignored")
+        return False
+
+    def _check_stop(self) -> None:
+        """After a motion: if q was typed during it, the robot is already damped; stop here."""
+        if getattr(self.responder, "stop_requested", False):
+            error = InterruptedSession(
+                f"stopped by the operator (q while the robot moved: the legs were damped); records "
+                f"saved in {self.records.path}; continue with `{self.resume_hint()}`"
+            )
+            error.reason = "operator stop while the robot moved"
+            raise error
 
     def _perform_missing(self, robot: Robot, trial: Trial) -> None:
         trial = self.session.trials[trial.id]  # the events are newer than any Trial held
@@ -431,21 +523,31 @@ class SessionRunner:
     def _perform(self, robot: Robot, trial: Trial, slot: str, replay: int) -> None:
         handshake = trial.handshakes[slot]
         name = trial.id if slot == "O" else f"{trial.id}{slot}"
-        self._show(slot=slot, handshake=handshake.label(), robot_state="waiting for a grasp")
+        shown = handshake.label()
+        if self.status is not None and self.status.blind and trial.phase == "validation":
+            shown = "values hidden (blind validation)"
+        self._show(
+            slot=slot,
+            handshake=shown,
+            robot_state="waiting for the subject to grasp the paw",
+            message="",
+            keys="q stops at once · p pauses after this handshake · answers typed now are kept",
+            replay=replay,
+        )
 
         def on_state(state: str) -> None:
-            labels = {
-                "waiting": "waiting for a grasp",
-                "shaking": "shaking",
-                "returning": "returning",
-            }
-            self._show(robot_state=labels.get(state, state))
+            self._show(robot_state=ROBOT_STATE_WORDS.get(state, state))
 
         timeouts = 0
         while True:
             try:
-                recording = robot.perform(handshake, on_state=on_state)
+                with self._moving(robot):
+                    recording = robot.perform(handshake, on_state=on_state)
+                self._check_stop()
                 break
+            except RobotFault:
+                self._check_stop()  # q during the motion: an operator stop, not a fault
+                raise
             except GraspTimeout as exc:
                 timeouts += 1
                 if isinstance(self.responder, VirtualSubject) and timeouts >= 3:
@@ -468,7 +570,27 @@ class SessionRunner:
                 "handshake": handshake.as_dict(),
             }
         )
-        self._show(robot_state="back at the waiting pose", message="")
+        self._show(robot_state="back at the waiting pose")
+        take_pause = getattr(self.responder, "take_pause", None)
+        if take_pause is not None and take_pause():
+            if self._pause(trial.id, trial.phase) == "q":
+                raise InterruptedSession(
+                    f"stopped by the operator; records saved in {self.records.path}; continue "
+                    f"with `{self.resume_hint()}`"
+                )
+
+
+#: The robot's handshake states (hal.robot.StateListener) in the operator's words.
+ROBOT_STATE_WORDS = {
+    "waiting": "waiting for the subject to grasp the paw",
+    "shaking": "shaking",
+    "returning": "returning to the waiting pose",
+    "done": "back at the waiting pose",
+}
+
+
+def _answer_words(answer: str) -> str:
+    return {"A": "A preferred", "B": "B preferred", "equal": "about equal"}.get(answer, answer)
 
 
 __all__ = ["COMMAND_KEYS", "NullView", "SessionRunner", "SessionView", "Status"]
