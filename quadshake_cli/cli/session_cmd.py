@@ -29,6 +29,26 @@ BENCH_CONFIG = typer.Option(
 )
 
 
+SUBJECT_ARG = typer.Argument(
+    None, metavar="[SUBJECT]", help="Subject ID, e.g. 07 (letters, digits, - _); or --subject."
+)
+SUBJECT_OPT = typer.Option(None, "--subject", help="Subject ID (the same as the argument).")
+
+
+def subject_of(positional: str | None, option: str | None) -> str:
+    """The subject from `quadshake session CMD 07` or `… CMD --subject 07` (either, not two)."""
+    from quadshake_cli.study.errors import InvalidSubject
+
+    if positional is not None and option is not None and positional != option:
+        raise InvalidSubject(
+            f"two subjects given: {positional!r} and --subject {option!r}; give one"
+        )
+    subject = positional if positional is not None else option
+    if subject is None:
+        raise InvalidSubject("which subject? give it as an argument (e.g. 07) or as --subject 07")
+    return subject
+
+
 def _ask_line(env: Environment, prompt: str) -> str:
     env.message(prompt)
     line = env.input_stream().readline()
@@ -131,9 +151,8 @@ def _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_confi
 @app.command()
 def start(
     ctx: typer.Context,
-    subject: str = typer.Option(
-        ..., "--subject", help="Subject ID, e.g. 07 (letters, digits, - _)."
-    ),
+    subject_arg: str = SUBJECT_ARG,
+    subject_opt: str = SUBJECT_OPT,
     protocol: str = typer.Option("chappuis2024", "--protocol", help="Protocol name or YAML file."),
     backend: str = BACKEND,
     sessions_dir: Path = SESSIONS_DIR,
@@ -161,6 +180,7 @@ def start(
     from quadshake_cli.study.runner import SessionRunner
 
     env = env_of(ctx)
+    subject = subject_of(subject_arg, subject_opt)
     p = load_protocol(protocol)
     records = SessionRecords(sessions_dir, subject).ensure_new()  # before any question is asked
     seed = secrets.randbelow(2**31) if seed is None else seed
@@ -188,7 +208,8 @@ def start(
 @app.command()
 def resume(
     ctx: typer.Context,
-    subject: str = typer.Option(..., "--subject", help="The subject to continue."),
+    subject_arg: str = SUBJECT_ARG,
+    subject_opt: str = SUBJECT_OPT,
     backend: str = BACKEND,
     sessions_dir: Path = SESSIONS_DIR,
     virtual_subject: int = VIRTUAL,
@@ -204,6 +225,7 @@ def resume(
     from quadshake_cli.study.runner import SessionRunner
 
     env = env_of(ctx)
+    subject = subject_of(subject_arg, subject_opt)
     records = SessionRecords(sessions_dir, subject).require()
     runner = SessionRunner(records)
     runner.resume(backend)  # reads the protocol snapshot the responder and robot are built from
@@ -268,7 +290,8 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
 @app.command()
 def show(
     ctx: typer.Context,
-    subject: str = typer.Argument(..., help="Subject ID."),
+    subject_arg: str = SUBJECT_ARG,
+    subject_opt: str = SUBJECT_OPT,
     sessions_dir: Path = SESSIONS_DIR,
 ) -> None:
     """One session: trials, answers, belief, optimum, rating."""
@@ -276,6 +299,7 @@ def show(
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.session import Session
 
+    subject = subject_of(subject_arg, subject_opt)
     records = SessionRecords(sessions_dir, subject).require()
     records.check_summary()  # a corrupted summary is reported, never rewritten
     summary = Session.from_events(records.events()).summary()
@@ -287,7 +311,8 @@ def show(
 @app.command()
 def refit(
     ctx: typer.Context,
-    subject: str = typer.Argument(..., help="Subject ID."),
+    subject_arg: str = SUBJECT_ARG,
+    subject_opt: str = SUBJECT_OPT,
     model: str = typer.Option(
         "ideal-point", "--model", help="linear, ideal-point or ideal-point-lead."
     ),
@@ -297,6 +322,7 @@ def refit(
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.refit import refit_session
 
+    subject = subject_of(subject_arg, subject_opt)
     records = SessionRecords(sessions_dir, subject).require()
     result = refit_session(records, model)
     env_of(ctx).data(result.describe())

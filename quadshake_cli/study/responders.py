@@ -6,8 +6,8 @@ command (r replay, u undo, p pause, q stop). The runner interprets the key.
 
 from __future__ import annotations
 
+import collections
 import contextlib
-import queue
 import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -104,7 +104,10 @@ class KeyboardResponder:
                 f"{question.trial} needs an answer but --no-input was given "
                 "(use --virtual-subject SEED for an unattended session)"
             )
-        key = self.reader().next_key() if self.live else self.read_key()
+        if self.live:  # a pause waits for a new key: keys typed before it answer the question
+            key = self.reader().next_key(fresh=question.kind == "pause")
+        else:
+            key = self.read_key()
         return "q" if key == INTERRUPT else key.lower()
 
     def read_key(self) -> str:
@@ -172,7 +175,9 @@ class KeyReader:
 
     def __init__(self, stream: IO[str]) -> None:
         self.fd = stream.fileno()
-        self._keys: queue.SimpleQueue[str] = queue.SimpleQueue()
+        self._keys: collections.deque[str] = collections.deque()
+        self._typed_key = threading.Condition()
+        self._hung_up = False
         self._closing = threading.Event()
         self._lock = threading.Lock()
         self._on_stop: Callable[[], None] | None = None
@@ -205,9 +210,22 @@ class KeyReader:
                 termios.tcsetattr(self.fd, termios.TCSADRAIN, self._saved)
             self._saved = None
 
-    def next_key(self) -> str:
-        """The oldest key not yet used, waiting for one if none is queued."""
-        return self._keys.get()
+    def next_key(self, fresh: bool = False) -> str:
+        """The oldest key not yet used, waiting for one if none is queued; fresh: a key typed
+        from now on (the queued ones stay for later)."""
+        with self._typed_key:
+            skip = len(self._keys) if fresh else 0
+            self._typed_key.wait_for(lambda: len(self._keys) > skip or self._hung_up)
+            if len(self._keys) <= skip:
+                return "q"  # the terminal is gone: stop safely
+            key = self._keys[skip]
+            del self._keys[skip]
+            return key
+
+    def _put(self, key: str) -> None:
+        with self._typed_key:
+            self._keys.append(key)
+            self._typed_key.notify_all()
 
     @contextlib.contextmanager
     def watching(
@@ -235,6 +253,9 @@ class KeyReader:
                 data = b""
             if not data:  # the terminal hung up: stop whatever moves, then answer q
                 self._typed("q")
+                with self._typed_key:
+                    self._hung_up = True
+                    self._typed_key.notify_all()
                 return
             for ch in data.decode("utf-8", errors="replace"):
                 if ch not in IGNORED:
@@ -256,7 +277,7 @@ class KeyReader:
                 on_key("p")
             return
         if on_key is None or on_key(key):
-            self._keys.put(key)
+            self._put(key)
 
 
 def _is_terminal(stream: IO[str]) -> bool:
