@@ -113,9 +113,9 @@ def _responder(env: Environment, virtual_subject: int | None, no_input: bool, pr
 
 
 def _run(env: Environment, runner, records) -> None:
-    from quadshake_cli.cli.session_screen import SessionScreen
-
     import contextlib
+
+    from quadshake_cli.cli.session_screen import SessionScreen
 
     close_keys = getattr(runner.responder, "close", None)
     with SessionScreen(env.err()) as screen, contextlib.ExitStack() as stack:

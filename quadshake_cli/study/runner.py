@@ -572,12 +572,11 @@ class SessionRunner:
         )
         self._show(robot_state="back at the waiting pose")
         take_pause = getattr(self.responder, "take_pause", None)
-        if take_pause is not None and take_pause():
-            if self._pause(trial.id, trial.phase) == "q":
-                raise InterruptedSession(
-                    f"stopped by the operator; records saved in {self.records.path}; continue "
-                    f"with `{self.resume_hint()}`"
-                )
+        if take_pause is not None and take_pause() and self._pause(trial.id, trial.phase) == "q":
+            raise InterruptedSession(
+                f"stopped by the operator; records saved in {self.records.path}; continue "
+                f"with `{self.resume_hint()}`"
+            )
 
 
 #: The robot's handshake states (hal.robot.StateListener) in the operator's words.
