@@ -65,6 +65,7 @@ def run(argv: list[str], env: Environment) -> int:
     click_exc = _click_exceptions()
     exits = (typer.Exit, getattr(click_exc, "Exit", typer.Exit))
     aborts = (typer.Abort, getattr(click_exc, "Abort", typer.Abort), KeyboardInterrupt)
+    no_args_help = getattr(click_exc, "NoArgsIsHelpError", ())
     err = env.stderr or sys.stderr
     try:
         result = app(args=argv, prog_name="quadshake", obj=env, standalone_mode=False)
@@ -73,6 +74,9 @@ def run(argv: list[str], env: Environment) -> int:
     except aborts:
         print("quadshake: interrupted", file=err)
         return ExitCode.INTERRUPTED
+    except no_args_help as exc:  # a bare `quadshake` or `quadshake session`: the help, exit 0
+        print(exc.format_message(), file=env.stdout or sys.stdout)
+        return ExitCode.OK
     except click_exc.UsageError as exc:  # one line, like every other expected error
         command = exc.ctx.command_path if exc.ctx is not None else "quadshake"
         print(f"quadshake: {exc.format_message()} (see '{command} --help')", file=err)

@@ -70,22 +70,7 @@ def _metadata(
 ) -> dict:
     from quadshake_cli.study.errors import MissingAnswer, StudyError
 
-    if group is None:
-        if virtual or unattended:
-            group = "undisclosed"
-        else:
-            while group not in GROUPS.values():
-                key = _ask_line(
-                    env, "group for the tables: [f] female  [m] male  [x] prefer not to say"
-                )
-                group = GROUPS.get(key.lower()[:1])
-    elif group not in GROUPS.values():
-        raise StudyError(f"--group {group!r}: use female, male or undisclosed")
-    if age is None and not (virtual or unattended):
-        text = _ask_line(env, "age in years (empty: not given)")
-        age = int(text) if text.isdigit() else None
-    if operator is None and not (virtual or unattended):
-        operator = _ask_line(env, "operator initials") or None
+    # Consent first: without it nothing else is asked and nothing is recorded.
     if consent is None:
         if virtual:
             consent = True
@@ -95,6 +80,19 @@ def _metadata(
             consent = _ask_line(env, "consent form signed? [y/n]").lower().startswith("y")
     if not consent:
         raise StudyError("consent not confirmed: a session needs the subject's signed consent")
+    if group is None:
+        if virtual or unattended:
+            group = "undisclosed"
+        else:
+            while group not in GROUPS.values():
+                key = _ask_line(
+                    env, "group for the tables: [f] female  [m] male  [x] prefer not to say"
+                )
+                group = GROUPS.get(key.lower()[:1])
+    if age is None and not (virtual or unattended):
+        age = _ask_age(env)
+    if operator is None and not (virtual or unattended):
+        operator = _ask_line(env, "operator initials") or None
     return {
         "group": group,
         "age": age,
@@ -102,6 +100,26 @@ def _metadata(
         "consent": True,
         "consent_note": "virtual subject" if virtual else "confirmed by the operator",
     }
+
+
+def _ask_age(env: Environment) -> int | None:
+    """Age in whole years, asked until it is a number from 1 to 129 or left empty."""
+    while True:
+        text = _ask_line(env, "age in years (empty: not given)")
+        if text == "":
+            return None
+        if text.isdigit() and 0 < int(text) < 130:
+            return int(text)
+        env.message(f"{text!r} is not an age in years: type digits, e.g. 34, or leave it empty")
+
+
+def _check_group(group: str | None) -> str | None:
+    """--group as given: female, male or undisclosed (a usage error, exit 2, otherwise)."""
+    if group is not None and group not in GROUPS.values():
+        raise typer.BadParameter(
+            f"{group!r}: use female, male or undisclosed", param_hint="'--group'"
+        )
+    return group
 
 
 def _responder(env: Environment, virtual_subject: int | None, no_input: bool, protocol):
@@ -159,7 +177,10 @@ def start(
     operator: str = typer.Option(None, "--operator", help="Operator initials."),
     seed: int = typer.Option(None, "--seed", help="Seed of the subject's candidates and orders."),
     group: str = typer.Option(
-        None, "--group", help="female, male or undisclosed (for the tables)."
+        None,
+        "--group",
+        help="female, male or undisclosed (for the tables).",
+        callback=_check_group,
     ),
     age: int = typer.Option(None, "--age", help="Age in years."),
     consent: bool = typer.Option(
@@ -308,13 +329,26 @@ def show(
         console.print(renderable)
 
 
+def _check_model(model: str) -> str:
+    from quadshake_cli.study.refit import MODELS
+
+    if model not in MODELS:
+        raise typer.BadParameter(
+            f"{model!r}: choose linear, ideal-point or ideal-point-lead", param_hint="'--model'"
+        )
+    return model
+
+
 @app.command()
 def refit(
     ctx: typer.Context,
     subject_arg: str = SUBJECT_ARG,
     subject_opt: str = SUBJECT_OPT,
     model: str = typer.Option(
-        "ideal-point", "--model", help="linear, ideal-point or ideal-point-lead."
+        "ideal-point",
+        "--model",
+        help="linear, ideal-point or ideal-point-lead.",
+        callback=_check_model,
     ),
     sessions_dir: Path = SESSIONS_DIR,
 ) -> None:
