@@ -4,12 +4,21 @@ from __future__ import annotations
 
 import json
 import time
+from dataclasses import replace
+from pathlib import Path
 
 import typer
 
 from quadshake_cli.cli.environment import env_of
 
 app = typer.Typer(help="Drive the robot backends directly.", no_args_is_help=True)
+
+BENCH_CONFIG = typer.Option(
+    None,
+    "--bench-config",
+    help="A lab's Go1 settings YAML (limits, network); its network.robot_ip / robot_port name "
+    "the robot when --robot-ip / --robot-port are not given.",
+)
 
 
 @app.command("try")
@@ -27,6 +36,7 @@ def try_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object."),
     robot_ip: str = typer.Option(None, "--robot-ip", help="The Go1's address (go1; no default)."),
     robot_port: int = typer.Option(None, "--robot-port", help="The Go1's UDP port (go1)."),
+    bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Perform one handshake (with a virtual hand on the simulator) and report what happened."""
     import numpy as np
@@ -44,7 +54,9 @@ def try_cmd(
         from quadshake_cli.hal.sim.hand import HandParams
 
         hand = HandParams.sample(np.random.default_rng([subject_seed, 0x4A1D]))
-    options = BackendOptions(backend, gui, robot_ip, robot_port, hand=hand, seed=subject_seed)
+    options = BackendOptions(
+        backend, gui, robot_ip, robot_port, hand=hand, seed=subject_seed, bench_config=bench_config
+    )
     make_robot = robot_factory(p, options)
     start = time.perf_counter()
     with make_robot() as robot:
@@ -208,6 +220,7 @@ def check_cmd(
     robot_ip: str = typer.Option(None, "--robot-ip", help="The Go1's address (no default)."),
     robot_port: int = typer.Option(None, "--robot-port", help="The Go1's UDP port."),
     seconds: float = typer.Option(2.0, "--seconds", help="How long to listen, s."),
+    bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Pre-flight check: link, packet rate, drops, battery, joints, temperatures (damping only)."""
     from quadshake_cli.hal.go1.check import FAIL, WARN, run_check
@@ -216,9 +229,15 @@ def check_cmd(
     from quadshake_cli.hal.robot import BackendUnavailable, RobotFault
 
     env = env_of(ctx)
+    if bench_config is not None and (robot_ip is None or robot_port is None):
+        from quadshake_cli.study.backends import BackendOptions, robot_address
+
+        named = BackendOptions("go1", robot_ip=robot_ip, robot_port=robot_port)
+        robot_ip, robot_port = robot_address(replace(named, bench_config=bench_config))
     if robot_ip is None or robot_port is None:
         raise BackendUnavailable(
             "robot check needs the robot's address: give --robot-ip and --robot-port "
+            "or a --bench-config naming it "
             "(there is no default address; for the emulator: --robot-ip 127.0.0.1 --robot-port 8007)"
         )
     if not seconds > 0:
@@ -227,7 +246,7 @@ def check_cmd(
         address = RobotAddress(robot_ip, robot_port)
     except LinkError as exc:
         raise BackendUnavailable(str(exc)) from exc
-    settings = load_go1_settings()
+    settings = load_go1_settings(bench_config=bench_config)
     report = run_check(
         address,
         seconds,

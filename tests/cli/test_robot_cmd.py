@@ -141,3 +141,30 @@ def test_try_json_is_one_object_with_the_documented_keys(cli):
 def test_try_refuses_out_of_range_parameters(cli):
     r = cli("robot", "try", "--amplitude", "12")
     assert r.code == 2 and "amplitude_cm = 12 cm, expected 1–10 cm" in r.err
+
+
+def _bench_config(tmp_path: Path, port: int) -> str:
+    path = tmp_path / "bench.yaml"
+    path.write_text(f"network:\n  robot_ip: 127.0.0.1\n  robot_port: {port}\n")
+    return str(path)
+
+
+def test_check_takes_the_robot_address_from_a_bench_config(cli, tmp_path: Path) -> None:
+    plant = RecordingPlant(FixedPlant())
+    with Go1Emulator(plant, "127.0.0.1", 0).start() as emu:
+        port = emu.address[1]
+        config = _bench_config(tmp_path, port)
+        r = cli("robot", "check", "--bench-config", config, "--seconds", "0.4")
+    assert r.code == 0, r.err
+    assert f"127.0.0.1:{port}" in r.out and "passed" in r.out
+    assert len(plant.commands) > 50 and all(c == damping_cmd() for c in plant.commands)
+
+
+def test_try_takes_the_robot_address_from_a_bench_config(cli, tmp_path: Path) -> None:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as nobody:
+        nobody.bind(("127.0.0.1", 0))
+        port = nobody.getsockname()[1]
+        r = cli("robot", "try", "--backend", "go1", "--bench-config", _bench_config(tmp_path, port))
+    assert r.code == 4 and f"127.0.0.1:{port}" in r.err  # it went to the configured robot only
+    bare = cli("robot", "try", "--backend", "go1")
+    assert bare.code == 4 and "--bench-config" in bare.err  # no address, no default
