@@ -37,15 +37,16 @@ SUBJECT_OPT = typer.Option(None, "--subject", help="Subject ID (the same as the 
 
 def subject_of(positional: str | None, option: str | None) -> str:
     """The subject from `quadshake session CMD 07` or `… CMD --subject 07` (either, not two)."""
-    from quadshake_cli.study.errors import InvalidSubject
-
     if positional is not None and option is not None and positional != option:
-        raise InvalidSubject(
-            f"two subjects given: {positional!r} and --subject {option!r}; give one"
+        raise typer.BadParameter(
+            f"two subjects given: {positional!r} and --subject {option!r}; give one",
+            param_hint="SUBJECT",
         )
     subject = positional if positional is not None else option
     if subject is None:
-        raise InvalidSubject("which subject? give it as an argument (e.g. 07) or as --subject 07")
+        raise typer.BadParameter(
+            "missing: give it as an argument (e.g. 07) or as --subject 07", param_hint="SUBJECT"
+        )
     return subject
 
 

@@ -113,6 +113,7 @@ class SessionRunner:
         self.learner: StudyLearner | None = None
         self.status: Status | None = None
         self._screen_lock = threading.Lock()  # the key reader thread updates the screen too
+        self._performed_now: set[str] = set()  # trials performed in this run (not before a resume)
 
     # --- creating and loading ---------------------------------------------------------------
     def start(
@@ -213,6 +214,7 @@ class SessionRunner:
         robot = self.make_robot()
         try:
             with robot:
+                self._show_resume_context()
                 self._show(
                     phase="preparing",
                     robot_state="standing up, sitting, raising the paw",
@@ -240,6 +242,19 @@ class SessionRunner:
         self._event({"type": "completed"})
         self._show(phase="complete", robot_state="relaxed", message="session complete", keys="")
         return self.session
+
+    def _show_resume_context(self) -> None:
+        """After a resume: the last answer given before the interruption, and that it was one."""
+        if not self.session.resumes:
+            return
+        answered = [t for t in self.session.trials.values() if t.answer is not None]
+        last = answered[-1] if answered else None
+        self._show(
+            last_answer=f"{last.id}: {_answer_words(last.answer)} (before the interruption)"
+            if last
+            else "none before the interruption",
+            message="resumed after an interruption",
+        )
 
     def _interrupted(self, robot: Robot, reason: str) -> None:
         try:
@@ -368,7 +383,13 @@ class SessionRunner:
                 continue
             blind = self.protocol.blind_validation
             self._show(
-                phase="validation", trial=trial.id, index=n + 1, total=len(trials), blind=blind
+                phase="validation",
+                trial=trial.id,
+                index=n + 1,
+                total=len(trials),
+                blind=blind,
+                slot="",
+                handshake="",
             )
             answer = self._ask_pair(robot, trial, can_undo=n > 0)
             if answer == "undo":
@@ -425,12 +446,18 @@ class SessionRunner:
         """The first key that answers `question` (a wrong key is refused on screen); p pauses
         until a key, q raises InterruptedSession."""
         keys = question.key_help()
+        trial = self.session.trials.get(question.trial)
+        before = bool(trial and trial.performances and question.trial not in self._performed_now)
         self._show(
             keys=keys,
             robot_state="still at the waiting pose, waiting for the answer",
             slot="",
             handshake=self._asked(question),
             replay=0,
+            message="these handshakes were performed before the interruption: [r] replays them "
+            "if the subject does not remember them"
+            if before
+            else "",
         )
         while True:
             key = self.responder.respond(question)
@@ -559,6 +586,7 @@ class SessionRunner:
                         f"stopped after a grasp timeout; records saved in {self.records.path}"
                     ) from None
         path = self.records.save_recording(name, recording)
+        self._performed_now.add(trial.id)
         self._event(
             {
                 "type": "performed",

@@ -63,7 +63,7 @@ def test_every_session_command_takes_the_subject_both_ways(cli, tmp_path: Path, 
     both = cli("session", command, "21", "--subject", "22", "--sessions-dir", str(tmp_path))
     assert both.code == 2 and "two subjects given" in both.err
     neither = cli("session", command, "--sessions-dir", str(tmp_path))
-    assert neither.code == 2 and "which subject?" in neither.err
+    assert neither.code == 2 and "SUBJECT: missing" in neither.err
 
 
 def test_bad_group_and_bad_model_are_usage_errors(cli, tmp_path: Path):

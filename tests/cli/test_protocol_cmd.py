@@ -50,7 +50,10 @@ def test_usage_errors_exit_2(cli):
     # one line each, naming what is wrong and where the help is
     for argv, what in (
         (("analyze", "--workers", "0"), "'--workers': Input should be greater than or equal to 1"),
-        (("session", "start"), "Missing option '--subject'"),
+        (
+            ("session", "start"),
+            "SUBJECT: missing: give it as an argument (e.g. 07) or as --subject",
+        ),
         (("protocol", "frobnicate"), "No such command 'frobnicate'"),
     ):
         r = cli(*argv)
@@ -79,3 +82,13 @@ def test_version_and_fast_help():
     assert (
         time.perf_counter() - start < 5.0
     )  # a sanity bound only; the 0.3 s target is in make bench
+
+
+def test_validation_blind_is_true_by_default_and_must_be_a_boolean(cli, tmp_path: Path):
+    from quadshake_cli.study.protocol import load_protocol
+
+    assert load_protocol("chappuis2024").blind_validation is True
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("base: chappuis2024\nname: bad\nvalidation:\n  blind: maybe\n")
+    r = cli("protocol", "validate", str(bad))
+    assert r.code == 3 and "validation.blind: found 'maybe', expected true or false" in r.err

@@ -1,0 +1,110 @@
+"""The operator's screen: every line current, in words, blind during validation."""
+
+import io
+from pathlib import Path
+
+import yaml
+from rich.console import Console
+
+from quadshake_cli.cli.session_screen import WEIGHT_NOTE, status_line, status_panel
+from quadshake_cli.study.runner import Status
+
+SHORT = str(Path(__file__).resolve().parents[1] / "data" / "short.yaml")
+TINY = str(Path(__file__).resolve().parents[1] / "data" / "tiny.yaml")
+
+
+def render(status: Status, width: int = 100) -> str:
+    console = Console(file=io.StringIO(), width=width, no_color=True, force_terminal=False)
+    console.print(status_panel(status))
+    return console.file.getvalue()
+
+
+def status(**changes) -> Status:
+    base = Status(subject="07", records="/tmp/sessions/07", pilot=False, backend="sim")
+    for key, value in changes.items():
+        setattr(base, key, value)
+    return base
+
+
+def test_belief_rows_use_words_and_explain_the_weight():
+    s = status(
+        phase="training",
+        trial="T03",
+        index=3,
+        total=10,
+        belief=[("amplitude_cm", "w +0.74  best 9.20 cm"), ("answers", "2")],
+    )
+    text = render(s)
+    assert "amplitude" in text and "weight +0.74" in text and "best 9.20 cm" in text
+    assert "amplitude_cm" not in text and "w +0.74" not in text
+    assert " ".join(WEIGHT_NOTE.split()[:6]) in " ".join(text.split())
+    assert "training — trial T03 (3 of 10)" in text and "simulator (PyBullet)" in text
+
+
+def test_a_replay_and_a_pending_answer_are_labelled():
+    s = status(slot="B", replay=2, handshake="3.0 cm, 1.50 Hz, k 115 N/m", pending="b (B), …")
+    text = render(s)
+    assert "B (replay 2): 3.0 cm, 1.50 Hz, k 115 N/m" in text
+    assert "pending" in text and "b (B), …" in text
+    assert "pending: b (B)" in status_line(s)
+
+
+def test_blind_validation_hides_the_belief():
+    belief = [("amplitude_cm", "w +0.74  best 9.20 cm")]
+    blind = render(status(phase="validation", blind=True, belief=belief))
+    assert "9.20" not in blind and "hidden during blind validation" in blind
+    seen = render(status(phase="validation", blind=False, belief=belief))
+    assert "best 9.20 cm" in seen
+
+
+def _lines(err: str) -> list[str]:
+    return [line for line in err.splitlines() if line.startswith("[")]
+
+
+def test_a_wrong_key_is_refused_on_screen_and_the_message_goes_with_the_next_answer(cli, tmp_path):
+    # T01: u (nothing to undo: not offered) then a; T02: a; rating: u (not offered) then h; V01: a.
+    r = cli(
+        "session", "start", "31", "--protocol", TINY, "--sessions-dir", str(tmp_path),
+        "--seed", "3", "--consent", "--group", "male", "--age", "30", "--operator", "AB",
+        keys="u a a u h a",
+    )  # fmt: skip
+    assert r.code == 0, r.err
+    lines = _lines(r.err)
+    refused = [i for i, line in enumerate(lines) if "'u' is not a key here" in line]
+    assert len(refused) == 2
+    for i in refused:  # the next line (the answer) no longer carries the refusal
+        assert "is not a key here" not in lines[i + 1]
+    assert any("last answer: T01: A preferred" in line for line in lines)
+    assert not any("robot: done" in line or "robot: waiting |" in line for line in lines)
+    answers = {
+        t["trial"]: t["answer"]
+        for t in yaml.safe_load((tmp_path / "31" / "session.yaml").read_text())["trials"]
+    }
+    assert answers == {"T01": "A", "T02": "A", "OPT": "happy", "V01": "A"}
+
+
+def _validation_run(cli, tmp_path: Path, protocol: str, subject: str) -> tuple[list[str], dict]:
+    r = cli(
+        "session", "start", subject, "--protocol", protocol, "--sessions-dir", str(tmp_path),
+        "--seed", "3", "--consent", "--group", "male", "--age", "30", "--operator", "AB",
+        keys="a a h a",
+    )  # fmt: skip
+    assert r.code == 0, r.err
+    summary = yaml.safe_load((tmp_path / subject / "session.yaml").read_text())
+    return [line for line in _lines(r.err) if line.startswith("[validation")], summary
+
+
+def test_validation_is_blind_by_default_and_the_records_keep_the_truth(cli, tmp_path: Path):
+    lines, summary = _validation_run(cli, tmp_path, TINY, "B1")
+    optimum = next(t for t in summary["trials"] if t["trial"] == "OPT")["handshakes"]["O"]
+    shown = f"{optimum['amplitude_cm']:.1f} cm"
+    assert lines and all(shown not in line for line in lines)
+    assert all("optimum" not in line and "perturbed" not in line for line in lines)
+    assert any("values hidden (blind validation)" in line for line in lines)
+    v01 = next(t for t in summary["trials"] if t["trial"] == "V01")
+    assert v01["optimized_slot"] in ("A", "B") and v01["alternative"]  # the truth is recorded
+    # validation.blind: false shows the values and which side was the optimum
+    open_protocol = tmp_path / "open.yaml"
+    open_protocol.write_text(f"base: {TINY}\nname: open\nvalidation:\n  blind: false\n")
+    lines, summary = _validation_run(cli, tmp_path, str(open_protocol), "B2")
+    assert any("the optimum" in line or "the perturbed one" in line for line in lines)
