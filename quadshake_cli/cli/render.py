@@ -49,72 +49,160 @@ def protocol_table(p: Protocol) -> Table:
     return table
 
 
-def session_tables(summary: dict) -> list:
-    """`session show`: the session's facts, its trials with answers, its beliefs and optimum."""
+#: Below this many columns, tables that would cut values are printed as one block per row.
+WIDE_COLUMNS = 100
+ANSWER_WORDS = {"A": "A preferred", "B": "B preferred", "equal": "about equal"}
+PHASE_ANSWERS = "training pairs / optimized rating / validation pairs"
+
+
+def handshake_words(h: dict | None) -> str:
+    """A recorded handshake as the live screen shows it (passive: a = f = 0)."""
+    if h is None:
+        return "—"
+    from quadshake_cli.study.session import handshake_from
+
+    return handshake_from(h).label()
+
+
+def _or_not_given(value) -> str:
+    return "not given" if value is None or value == "" else str(value)
+
+
+def _answer(t: dict) -> str:
+    if t["answer"] is None:
+        return "not answered"
+    words = ANSWER_WORDS.get(t["answer"], t["answer"])
+    slot = t.get("optimized_slot")
+    if slot and t["answer"] in ("A", "B"):
+        words += " (the optimum)" if t["answer"] == slot else " (the perturbed one)"
+    return words
+
+
+def _performed(t: dict) -> str:
+    recordings = t["recordings"]
+    replays = max((r.get("replay", 0) for r in recordings), default=0)
+    text = f"{len(recordings)} handshake{'' if len(recordings) == 1 else 's'}"
+    return text + (f", replayed {replays}×" if replays else "")
+
+
+def undone_beliefs(beliefs: list[dict]) -> list[bool]:
+    """For each belief update: True if the answer it took in was later undone (u)."""
+    marks = []
+    for i, b in enumerate(beliefs):
+        marks.append(any(later["answers"] < b["answers"] for later in beliefs[i + 1 :]))
+    return marks
+
+
+def _long_format(title: str, rows: list[dict[str, str]]) -> Table:
+    """One block per row, `field: value` lines: nothing is cut however narrow the output."""
+    table = Table(title=title, show_header=False, show_lines=True, expand=False)
+    table.add_column("row", overflow="fold")
+    for row in rows:
+        table.add_row("\n".join(f"{k}: {v}" for k, v in row.items()))
+    return table
+
+
+def _table(title: str, rows: list[dict[str, str]], width: int | None, caption: str = "") -> Table:
+    if width is not None and width < WIDE_COLUMNS:
+        table = _long_format(title, rows)
+        table.caption = caption or None
+        return table
+    table = Table(title=title, caption=caption or None)
+    for column in rows[0] if rows else ():
+        table.add_column(column, overflow="fold")
+    for row in rows:
+        table.add_row(*row.values())
+    return table
+
+
+def session_tables(summary: dict, width: int | None = None) -> list:
+    """`session show`: the session's facts, its trials with answers, what happened (interruptions,
+    resumes, replays), its beliefs (undone ones marked) and optimum. width: the console's columns
+    (narrow: one block per row instead of cut cells)."""
     facts = Table(title=f"Subject {summary['subject']}", show_header=False)
-    facts.add_column("key")
-    facts.add_column("value")
+    facts.add_column("key", no_wrap=True)
+    facts.add_column("value", overflow="fold")
     meta = summary["metadata"]
+    kind = "pilot" if summary["pilot"] else "a real subject"
+    where = "simulator" if summary["simulated"] else "robot"
+    answers = summary["answers"]
     for key, value in (
         ("status", summary["status"]),
-        ("pilot / simulated", f"{summary['pilot']} / {summary['simulated']}"),
-        ("backend", summary["backend"]),
+        ("data", f"{kind}, on the {where} (backend {summary['backend']})"),
         ("seed", str(summary["seed"])),
         ("started", summary["started_at"]),
-        ("group, age, operator", f"{meta.get('group')}, {meta.get('age')}, {meta.get('operator')}"),
+        ("group", _or_not_given(meta.get("group"))),
+        ("age", _or_not_given(meta.get("age"))),
+        ("operator", _or_not_given(meta.get("operator"))),
         (
             "protocol",
             f"{summary['protocol'].get('name')} (sha256 {summary['protocol_sha256'][:12]})",
         ),
-        ("rating", str(summary["rating"])),
+        (
+            "answers",
+            f"{answers.get('training', 0)} / {answers.get('optimized', 0)} / "
+            f"{answers.get('validation', 0)} ({PHASE_ANSWERS})",
+        ),
+        ("rating", _or_not_given(summary["rating"])),
         (
             "validation",
-            f"{summary['validation']['optimized_wins']}/{summary['validation']['pairs']} won by the optimum",
+            f"{summary['validation']['optimized_wins']} of {summary['validation']['pairs']} "
+            "pairs won by the optimum",
         ),
     ):
         facts.add_row(key, value)
-    trials = Table(title="Trials")
-    for column in ("trial", "phase", "A / O", "B", "answer", "recordings"):
-        trials.add_column(column)
-    for t in summary["trials"]:
-        hs = t["handshakes"]
-        first = hs.get("A") or hs.get("O")
-
-        def label(h):
-            return (
-                "—"
-                if h is None
-                else f"{h['amplitude_cm']:g} cm {h['frequency_hz']:g} Hz k {h['stiffness']:g}"
-            )
-
-        trials.add_row(
-            t["trial"],
-            t["phase"],
-            label(first),
-            label(hs.get("B")),
-            str(t["answer"]),
-            str(len(t["recordings"])),
-        )
-    out = [facts, trials]
+    trial_rows = [
+        {
+            "trial": t["trial"],
+            "phase": t["phase"],
+            "handshake A (O: optimized)": handshake_words(
+                t["handshakes"].get("A") or t["handshakes"].get("O")
+            ),
+            "handshake B": handshake_words(t["handshakes"].get("B")),
+            "answer": _answer(t),
+            "performed": _performed(t),
+        }
+        for t in summary["trials"]
+    ]
+    out = [facts, _table("Trials", trial_rows, width)]
+    history = [
+        {"when": e.get("t", "")[:19].replace("T", " "), "what": f"interrupted: {e.get('reason')}"}
+        for e in summary.get("interruptions", [])
+    ]
+    history += [
+        {"when": e.get("t", "")[:19].replace("T", " "), "what": f"resumed on {e.get('backend')}"}
+        for e in summary.get("resumes", [])
+    ]
+    history.sort(key=lambda row: row["when"])
+    history += [
+        {"when": "", "what": f"{t['trial']} replayed {_performed(t).split(', replayed ')[1]}"}
+        for t in summary["trials"]
+        if ", replayed " in _performed(t)
+    ]
+    if history:
+        out.append(_table("What happened (interruptions, resumes, replays)", history, width))
     if summary["beliefs"]:
-        beliefs = Table(title="Belief after each answer (best candidate)")
-        for column in ("answers", "mean", "amplitude cm", "frequency Hz", "stiffness N/m"):
-            beliefs.add_column(column)
-        for b in summary["beliefs"]:
+        marks = undone_beliefs(summary["beliefs"])
+        rows = []
+        for b, undone in zip(summary["beliefs"], marks, strict=True):
             best = b["best"]
-            beliefs.add_row(
-                str(b["answers"]),
-                " ".join(f"{x:+.2f}" for x in b["mean"]),
-                f"{best['amplitude_cm']:.1f}",
-                f"{best['frequency_hz']:.2f}",
-                f"{best['stiffness']:.0f}",
-            )
-        out.append(beliefs)
+            row = {
+                "answers": str(b["answers"]) + (" (undone)" if undone else ""),
+            }
+            if "mean" in b:
+                row["weights a / f / k"] = " ".join(f"{x:+.2f}" for x in b["mean"])
+            row["best candidate"] = handshake_words(best)
+            rows.append(row)
+        caption = (
+            "weights: the belief's mean weight of amplitude, frequency and stiffness, from −1 to +1 "
+            "(+: more is preferred); (undone): that answer was taken back with u"
+        )
+        out.append(_table("Belief after each answer", rows, width, caption=caption))
     if summary["optimum"]:
-        h = summary["optimum"]["handshake"]
+        o = summary["optimum"]
         out.append(
-            f"optimum: {h['amplitude_cm']:g} cm, {h['frequency_hz']:g} Hz, k {h['stiffness']:g} N/m "
-            f"({summary['optimum'].get('model')}, {summary['optimum'].get('mode')})"
+            f"optimum: {handshake_words(o['handshake'])} (model {o.get('model')}, "
+            f"chosen from the {'candidates' if o.get('mode') == 'candidates' else 'whole ranges'})"
         )
     return out
 

@@ -282,9 +282,12 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
     from quadshake_cli.study.session import Session
 
     env = env_of(ctx)
-    table = Table(title=f"Sessions in {sessions_dir}")
+    table = Table(
+        title=f"Sessions in {sessions_dir}",
+        caption="answers: training pairs / optimized rating / validation pairs answered",
+    )
     for column in ("subject", "status", "date", "backend", "pilot", "answers"):
-        table.add_column(column)
+        table.add_column(column, overflow="fold")
     folders = (
         sorted(p for p in Path(sessions_dir).iterdir() if p.is_dir())
         if Path(sessions_dir).is_dir()
@@ -295,9 +298,9 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
             records = SessionRecords(sessions_dir, folder.name).require()
             s = Session.from_events(records.events()).summary()
         except (StudyError, ValueError, KeyError) as exc:
-            table.add_row(folder.name, "unreadable", "", "", "", str(exc)[:40])
+            table.add_row(folder.name, "unreadable", "", "", "", str(exc))
             continue
-        answers = "/".join(str(v) for v in s["answers"].values())
+        answers = " / ".join(str(v) for v in s["answers"].values())
         table.add_row(
             s["subject"],
             s["status"],
@@ -326,7 +329,7 @@ def show(
     records.check_summary()  # a corrupted summary is reported, never rewritten
     summary = Session.from_events(records.events()).summary()
     console = env_of(ctx).out()
-    for renderable in session_tables(summary):
+    for renderable in session_tables(summary, width=console.width):
         console.print(renderable)
 
 
@@ -352,12 +355,30 @@ def refit(
         callback=_check_model,
     ),
     sessions_dir: Path = SESSIONS_DIR,
+    as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object."),
+    save: bool = typer.Option(
+        False,
+        "--save",
+        help="Also write refit-MODEL.yaml in the subject's folder (session.yaml is never touched).",
+    ),
 ) -> None:
-    """Refit a session's training answers under another model and print that model's optimum."""
-    from quadshake_cli.study.records import SessionRecords
+    """Refit a session's training answers under another model and print that model's optimum.
+
+    Example: quadshake session refit 07 --model ideal-point --save
+    """
+    import json
+
+    from quadshake_cli.study.records import SessionRecords, atomic_write_text
     from quadshake_cli.study.refit import refit_session
 
+    env = env_of(ctx)
     subject = subject_of(subject_arg, subject_opt)
     records = SessionRecords(sessions_dir, subject).require()
     result = refit_session(records, model)
-    env_of(ctx).data(result.describe())
+    if save:
+        import yaml
+
+        path = records.path / f"refit-{result.model}.yaml"
+        atomic_write_text(path, yaml.safe_dump(result.as_dict(), sort_keys=False))
+        env.message(f"refit saved in {path} (the session's own records are unchanged)")
+    env.data(json.dumps(result.as_dict()) if as_json else result.describe())

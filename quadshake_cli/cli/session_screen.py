@@ -24,7 +24,7 @@ PARAMETER_WORDS = {
 }
 BACKEND_WORDS = {"sim": "simulator (PyBullet)", "go1": "Go1 robot (UDP)"}
 WEIGHT_NOTE = (
-    "weight: the belief's mean weight of the parameter in the subject's liking, −1 … +1 "
+    "weight: the belief's mean weight of the parameter in the subject's liking, from −1 to +1 "
     "(+: more of it is preferred, −: less); best: the candidate the belief ranks first"
 )
 PILOT_LINE = "PILOT / SIMULATED DATA — not a real subject"

@@ -10,7 +10,7 @@ from quadshake_cli.study.errors import StudyError
 from quadshake_cli.study.learner import PARAMETERS, UNITS, StudyLearner
 from quadshake_cli.study.protocol import protocol_from_mapping
 from quadshake_cli.study.records import SessionRecords
-from quadshake_cli.study.session import Session
+from quadshake_cli.study.session import Session, handshake_from
 
 MODELS = {
     "linear": "linear",
@@ -21,30 +21,80 @@ MODELS = {
 }
 
 
+#: The parameters in words (the console and the saved refit say "amplitude", not "amplitude_cm").
+WORDS = {"amplitude_cm": "amplitude", "frequency_hz": "frequency", "stiffness": "stiffness"}
+
+
 @dataclass(frozen=True)
 class Refit:
+    """subject's training answers under `model`: the optimum, 90 % intervals (protocol units),
+    and the optimum recorded during the session (None if the session had none yet).
+    ranges: the protocol's ParameterRanges (intervals are reported inside them)."""
+
     subject: str
     model: str
     answers: int
     optimum: Handshake
     details: dict[str, Any]
     original: dict[str, Any] | None
+    ranges: Any = None
+
+    def intervals(self) -> dict[str, dict[str, Any]]:
+        """Per parameter: the 90 % interval inside the protocol's range, and whether the
+        posterior reached below the range — towards the passive line a = f = 0, which the
+        protocol's candidates include but its active range excludes."""
+        out = {}
+        for name, (lo, hi) in self.details.get("interval90", {}).items():
+            entry: dict[str, Any] = {"low": float(lo), "high": float(hi), "below_range": False}
+            r = getattr(self.ranges, name, None) if self.ranges is not None else None
+            if r is not None:
+                entry["below_range"] = bool(lo < r.low)
+                entry["low"] = float(min(max(lo, r.low), r.high))
+                entry["high"] = float(min(max(hi, r.low), r.high))
+                entry["range"] = [float(r.low), float(r.high)]
+            out[name] = entry
+        return out
+
+    def as_dict(self) -> dict[str, Any]:
+        """Everything `session refit --json` prints and `--save` writes (units: cm, Hz, N/m)."""
+        return {
+            "subject": self.subject,
+            "model": self.model,
+            "training_answers": self.answers,
+            "optimum": self.optimum.as_dict(),
+            "passive_optimum": bool(self.optimum.is_passive),
+            "interval90": self.intervals(),
+            "recorded_optimum": None
+            if self.original is None
+            else {
+                "model": self.original.get("model"),
+                "handshake": {k: float(self.original["handshake"][k]) for k in PARAMETERS},
+            },
+        }
 
     def describe(self) -> str:
         lines = [
             f"subject {self.subject}: {self.answers} training answers refitted with model {self.model}",
             f"optimum: {self.optimum.label()}",
         ]
-        for name, (lo, hi) in self.details.get("interval90", {}).items():
-            lines.append(f"  90 % credible interval of {name}: {lo:.2f}–{hi:.2f} {UNITS[name]}")
-        if self.original is not None:
-            h = self.original["handshake"]
-            lines.append(
-                "recorded optimum ("
-                + self.original.get("model", "?")
-                + "): "
-                + ", ".join(f"{name} {h[name]:g}" for name in PARAMETERS)
+        passive_note = False
+        for name, entry in self.intervals().items():
+            line = (
+                f"  90 % credible interval of {WORDS.get(name, name)}: "
+                f"{entry['low']:.2f}–{entry['high']:.2f} {UNITS[name]}"
             )
+            if entry["below_range"]:
+                line += " (and below the range: towards passive, a = f = 0)"
+                passive_note = True
+            lines.append(line)
+        if passive_note:
+            lines.append(
+                "  (intervals are shown inside the protocol's ranges; the passive candidates "
+                "have a = f = 0, outside them)"
+            )
+        if self.original is not None:
+            h = handshake_from(self.original["handshake"])
+            lines.append(f"recorded optimum ({self.original.get('model', '?')}): {h.label()}")
         return "\n".join(lines)
 
 
@@ -66,4 +116,6 @@ def refit_session(records: SessionRecords, model: str) -> Refit:
     if not answers:
         raise StudyError(f"subject {records.subject} has no training answers to refit")
     optimum, details = learner.optimum(learner.belief(answers))
-    return Refit(records.subject, chosen, len(answers), optimum, details, session.optimum)
+    return Refit(
+        records.subject, chosen, len(answers), optimum, details, session.optimum, protocol.ranges
+    )

@@ -3,6 +3,7 @@
 import io
 from pathlib import Path
 
+import pytest
 import yaml
 from rich.console import Console
 
@@ -108,3 +109,86 @@ def test_validation_is_blind_by_default_and_the_records_keep_the_truth(cli, tmp_
     open_protocol.write_text(f"base: {TINY}\nname: open\nvalidation:\n  blind: false\n")
     lines, summary = _validation_run(cli, tmp_path, str(open_protocol), "B2")
     assert any("the optimum" in line or "the perturbed one" in line for line in lines)
+
+
+# --- session show / refit ------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def interrupted_and_resumed(tmp_path_factory) -> Path:
+    """T01 a, T02 replayed then q; resumed: u (T01 undone), T01 b, T02 a, rating h, V01 a."""
+    from quadshake_cli.cli.environment import Environment
+    from quadshake_cli.cli.main import run
+
+    folder = tmp_path_factory.mktemp("shown")
+
+    def invoke(argv, keys):
+        env = Environment(
+            stdout=io.StringIO(), stderr=io.StringIO(), stdin=io.StringIO(keys), width=100,
+            no_color=True,
+        )  # fmt: skip
+        return run(argv, env)
+
+    start = ["session", "start", "21", "--protocol", TINY, "--sessions-dir", str(folder)]
+    meta = ["--seed", "3", "--consent", "--group", "male", "--operator", "AB", "--age", "30"]
+    assert invoke(start + meta, "a r q") == 130
+    assert invoke(["session", "resume", "21", "--sessions-dir", str(folder)], "u b a h a") == 0
+    return folder
+
+
+def test_show_lists_history_marks_undone_beliefs_and_prints_passive_words(
+    cli, interrupted_and_resumed
+):
+    r = cli("session", "show", "21", "--sessions-dir", str(interrupted_and_resumed))
+    assert r.code == 0, r.err
+    text = r.out
+    assert "interrupted: operator stop" in text and "resumed on sim" in text
+    assert "T02 replayed 1×" in text
+    assert "1 (undone)" in text and text.count("(undone)") == 2  # the row and the caption
+    assert "passive, k " in text and "0 cm 0 Hz" not in text
+    assert "None" not in text
+    assert "2 / 1 / 1 (training pairs / optimized rating / validation pairs)" in text
+    assert "A / O" not in text
+
+
+def test_show_in_80_columns_cuts_no_value(cli, interrupted_and_resumed):
+    from quadshake_cli.cli.environment import Environment
+    from quadshake_cli.cli.main import run
+
+    out = io.StringIO()
+    env = Environment(stdout=out, stderr=io.StringIO(), width=80, no_color=True)
+    assert run(["session", "show", "21", "--sessions-dir", str(interrupted_and_resumed)], env) == 0
+    text = out.getvalue()
+    assert "…" not in text and max(len(line) for line in text.splitlines()) <= 80
+    assert "handshake A (O: optimized): " in text  # the long format: field: value
+    summary = yaml.safe_load((interrupted_and_resumed / "21" / "session.yaml").read_text())
+    for t in summary["trials"]:
+        assert f"trial: {t['trial']}" in text
+
+
+def test_refit_json_intervals_inside_the_ranges_and_save_beside_the_session(
+    cli, interrupted_and_resumed
+):
+    import json
+
+    folder = interrupted_and_resumed / "21"
+    before = (folder / "session.yaml").read_text()
+    r = cli(
+        "session", "refit", "21", "--json", "--save", "--sessions-dir", str(interrupted_and_resumed)
+    )
+    assert r.code == 0, r.err
+    result = json.loads(r.out)
+    assert result["model"] == "ideal_point" and result["training_answers"] == 2
+    limits = {"amplitude_cm": (1.0, 10.0), "frequency_hz": (1.0, 3.5), "stiffness": (30.0, 200.0)}
+    for name, entry in result["interval90"].items():
+        low, high = limits[name]
+        assert low <= entry["low"] <= entry["high"] <= high, (name, entry)
+        assert entry["range"] == [low, high]
+    saved = yaml.safe_load((folder / "refit-ideal_point.yaml").read_text())
+    assert saved == result
+    assert (folder / "session.yaml").read_text() == before  # never over the original
+    text = cli("session", "refit", "21", "--sessions-dir", str(interrupted_and_resumed)).out
+    assert "amplitude_cm" not in text and "90 % credible interval of amplitude: " in text
+    # Two answers preferring the passive side: the posterior reaches below the active range.
+    assert result["interval90"]["amplitude_cm"]["below_range"] is True
+    assert "1.00–" in text and "(and below the range: towards passive, a = f = 0)" in text
