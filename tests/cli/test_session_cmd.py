@@ -234,7 +234,7 @@ def test_list_show_refit_and_a_corrupted_summary(cli, tmp_path: Path):
     assert shown.code == 0 and "T02" in shown.out and "optimum" in shown.out
     refit = cli("session", "refit", "21", "--model", "ideal-point", "--sessions-dir", str(tmp_path))
     assert refit.code == 0, refit.err
-    assert "90 % credible interval of amplitude_cm" in refit.out
+    assert "90 % credible interval of amplitude: " in refit.out
     lead = cli(
         "session", "refit", "21", "--model", "ideal-point-lead", "--sessions-dir", str(tmp_path)
     )
