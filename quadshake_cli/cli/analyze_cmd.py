@@ -9,16 +9,14 @@ import typer
 from quadshake_cli.cli.environment import Environment, env_of
 
 
-def rich_table(table):
-    """An analysis Table (title, columns, rows of strings, notes) as a Rich table."""
-    from rich.table import Table
+def rich_table(table, width: int | None = None):
+    """An analysis Table (title, columns, rows of strings) as a Rich table that cuts no value:
+    cells fold; narrower than 100 columns, a table of more than 5 columns prints one block per
+    row. Units in brackets ("Amplitude [cm]") are printed as they are."""
+    from quadshake_cli.cli.render import fitted_table
 
-    rich = Table(title=table.title)
-    for column in table.columns:
-        rich.add_column(column)
-    for row in table.rows:
-        rich.add_row(*row)
-    return rich
+    rows = [dict(zip(table.columns, row, strict=True)) for row in table.rows]
+    return fitted_table(table.title, rows, width, narrow_columns=5)
 
 
 def _announce(env: Environment, new: int, cached: int) -> None:
@@ -64,11 +62,13 @@ def analyze_folder(
     if not result.n_handshakes:
         hint = "" if include_pilot else " (pilot / simulated sessions need --include-pilot)"
         raise StudyError(f"no session to analyse in {sessions_dir}{hint}")
+    from rich.text import Text
+
     console = env.out()
     for table in result.tables:
-        console.print(rich_table(table))
+        console.print(rich_table(table, width=console.width))
         for note in table.notes:
-            console.print(f"  {note}", markup=False, highlight=False, soft_wrap=True)
+            console.print(Text(note), markup=False, highlight=False)  # wrapped, never cut
     reused = f" ({result.from_cache} from earlier runs' cache)" if result.from_cache else ""
     env.message(
         f"analysed {result.n_subjects} subject(s), {result.n_handshakes} handshakes{reused}; "

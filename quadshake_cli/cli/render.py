@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from rich.table import Table
+from rich.text import Text
 
 from quadshake_cli.study.protocol import Protocol
 
@@ -98,21 +99,34 @@ def _long_format(title: str, rows: list[dict[str, str]]) -> Table:
     table = Table(title=title, show_header=False, show_lines=True, expand=False)
     table.add_column("row", overflow="fold")
     for row in rows:
-        table.add_row("\n".join(f"{k}: {v}" for k, v in row.items()))
+        table.add_row(Text("\n".join(f"{k}: {v}" for k, v in row.items())))
     return table
 
 
-def _table(title: str, rows: list[dict[str, str]], width: int | None, caption: str = "") -> Table:
-    if width is not None and width < WIDE_COLUMNS:
+def fitted_table(
+    title: str,
+    rows: list[dict[str, str]],
+    width: int | None,
+    caption: str = "",
+    narrow_columns: int = 0,
+) -> Table:
+    """A table that never cuts a value: cells fold inside their column, and below WIDE_COLUMNS
+    a table of more than narrow_columns columns becomes one block per row. Cells are plain
+    text (a unit like "[cm]" is not taken for Rich markup)."""
+    columns = list(rows[0]) if rows else []
+    if width is not None and width < WIDE_COLUMNS and len(columns) > narrow_columns:
         table = _long_format(title, rows)
         table.caption = caption or None
         return table
     table = Table(title=title, caption=caption or None)
-    for column in rows[0] if rows else ():
-        table.add_column(column, overflow="fold")
+    for column in columns:
+        table.add_column(Text(column), overflow="fold")
     for row in rows:
-        table.add_row(*row.values())
+        table.add_row(*(Text(str(v)) for v in row.values()))
     return table
+
+
+_table = fitted_table
 
 
 def session_tables(summary: dict, width: int | None = None) -> list:

@@ -71,3 +71,37 @@ def test_analyze_again_says_what_came_from_the_cache(cli, tmp_path: Path):
     assert r.code == 0 and "7 handshakes (7 from earlier runs' cache)" in r.err
     r = cli(*args, "--no-cache")
     assert r.code == 0 and "7 handshakes;" in r.err
+
+
+def test_tables_in_80_columns_keep_every_value_and_table_ii_its_units(tmp_path: Path):
+    import io
+
+    from quadshake_cli.cli.environment import Environment
+    from quadshake_cli.cli.main import run
+
+    sessions = tmp_path / "sessions"
+    write_synthetic_study(
+        sessions, 3, np.random.default_rng(0), training_pairs=3, validation_pairs=2
+    )
+    out, err = io.StringIO(), io.StringIO()
+    env = Environment(stdout=out, stderr=err, width=80, no_color=True)
+    argv = ["analyze", "--sessions-dir", str(sessions), "--out", str(tmp_path / "r")]
+    assert run([*argv, "--include-pilot", "--workers", "1"], env) == 0, err.getvalue()
+    text = out.getvalue()
+    assert "…" not in text and max(len(line) for line in text.splitlines()) <= 80
+    assert "[cm]" in text and "[Hz]" in text and "[N/m]" in text  # Table II's units
+    # Every wide table prints one block per row: `column: value` for every cell.
+    blocks = [b for b in (tmp_path / "r" / "tables.md").read_text().split("### ") if b.strip()]
+    wide = 0
+    for block in blocks:
+        lines = [line for line in block.splitlines() if line.startswith("|")]
+        header = [c.strip() for c in lines[0].strip("|").split(" | ")]
+        if len(header) <= 5:
+            continue
+        wide += 1
+        for line in lines[2:]:
+            cells = [c.strip().replace("\\|", "|") for c in line.strip("|").split(" | ")]
+            for column, cell in zip(header, cells, strict=True):
+                if len(column) + len(cell) < 70:
+                    assert f"{column}: {cell}" in text, (column, cell)
+    assert wide >= 1
