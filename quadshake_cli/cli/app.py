@@ -7,6 +7,7 @@ import typer
 from quadshake_cli import __version__
 from quadshake_cli.cli import analyze_cmd, protocol_cmd, robot_cmd, session_cmd, simulate_cmd
 from quadshake_cli.cli.environment import env_of
+from quadshake_cli.cli.help_text import complete_help
 
 app = typer.Typer(
     name="quadshake",
@@ -41,3 +42,4 @@ app.add_typer(protocol_cmd.app, name="protocol")
 app.add_typer(robot_cmd.app, name="robot")
 app.command("analyze")(analyze_cmd.analyze)
 app.add_typer(simulate_cmd.app, name="simulate")
+complete_help(app)  # every --help: its full summary in the lists, and an example

@@ -30,7 +30,7 @@ BENCH_CONFIG = typer.Option(
 
 
 SUBJECT_ARG = typer.Argument(
-    None, metavar="[SUBJECT]", help="Subject ID, e.g. 07 (letters, digits, - _); or --subject."
+    None, metavar="SUBJECT", help="Subject ID, e.g. 07 (letters, digits, - _); or --subject."
 )
 SUBJECT_OPT = typer.Option(None, "--subject", help="Subject ID (the same as the argument).")
 
@@ -362,10 +362,7 @@ def refit(
         help="Also write refit-MODEL.yaml in the subject's folder (session.yaml is never touched).",
     ),
 ) -> None:
-    """Refit a session's training answers under another model and print that model's optimum.
-
-    Example: quadshake session refit 07 --model ideal-point --save
-    """
+    """Refit a session's training answers under another model and print that model's optimum."""
     import json
 
     from quadshake_cli.study.records import SessionRecords, atomic_write_text
