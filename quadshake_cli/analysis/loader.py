@@ -133,7 +133,8 @@ def session_rows(summary: dict, folder: Path) -> tuple[list[dict], dict, list[di
     for b in summary.get("beliefs") or []:
         point = b.get("ideal_point") or b.get("best") or {}
         if all(p in point for p in s.PARAMETERS):
-            beliefs.append({p: float(point[p]) for p in s.PARAMETERS})
+            answers = int(b.get("answers", len(beliefs) + 1))  # undone updates: fewer answers
+            beliefs.append({**{p: float(point[p]) for p in s.PARAMETERS}, "answers": answers})
     return rows, subject_row, beliefs
 
 

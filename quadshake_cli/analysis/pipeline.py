@@ -83,8 +83,13 @@ def _correlation_figure(handshakes, subjects, path: Path) -> Path:
     from quadshake_cli.analysis import figures
     from quadshake_cli.analysis.correlation import correlation_matrix, labels
 
+    from quadshake_cli.analysis.correlation import subject_features
+
     short = {k: v.split(" [")[0] for k, v in labels().items()}
-    return figures.correlation_heatmap(correlation_matrix(handshakes, subjects), path, short)
+    corr = correlation_matrix(handshakes, subjects)
+    present = subject_features(handshakes, subjects)[list(corr.columns)].notna().astype(int)
+    pairwise_n = present.T @ present  # subjects with both values, per pair of columns
+    return figures.correlation_heatmap(corr, path, short, n=pairwise_n.to_numpy())
 
 
 def figure_tasks(data, out_dir: Path, samples: int = 3) -> list[Callable[[], Path]]:
@@ -97,13 +102,18 @@ def figure_tasks(data, out_dir: Path, samples: int = 3) -> list[Callable[[], Pat
     tasks: list[Callable[[], Path]] = [
         partial(figures.metric_distributions, data.handshakes, out_dir / "metrics.png")
     ]
+    path = out_dir / "correlation.png"
     if len(data.subjects) >= 3:
-        path = out_dir / "correlation.png"
         tasks.append(partial(_correlation_figure, data.handshakes, data.subjects, path))
+    else:
+        why = f"correlations across subjects need at least 3 subjects; here {len(data.subjects)}"
+        tasks.append(partial(figures.not_drawn, path, "Pearson correlation across subjects", why))
+    tasks.append(partial(figures.optimum_scatter, data.subjects, out_dir / "optimum.png"))
+    tasks.append(partial(figures.validation_wins, data.handshakes, out_dir / "validation.png"))
     for n, (label, row) in enumerate(sample_handshakes(data.handshakes, samples), start=1):
         title = (
             f"{label}: subject {row['subject']} {row['trial_id']}{row['slot']} "
-            f"{{{row['amplitude_cm']:g} cm, {row['frequency_hz']:g} Hz, {row['stiffness']:g}}}"
+            f"({row['amplitude_cm']:g} cm, {row['frequency_hz']:g} Hz, k {row['stiffness']:g} N/m)"
         )
         tasks.append(partial(_sample_figure, row["csv"], out_dir / f"sample_{n}.png", title))
     tasks.append(partial(figures.satisfaction_bars, data.subjects, out_dir / "satisfaction.png"))

@@ -54,7 +54,9 @@ def test_rows_categories_and_choices(sessions):
         "amplitude_cm",
         "frequency_hz",
         "stiffness",
+        "answers",
     }
+    assert [b["answers"] for b in data.beliefs["01"]] == [1, 2]
 
 
 def test_pilot_and_incomplete_sessions_are_left_out_by_default(sessions):
