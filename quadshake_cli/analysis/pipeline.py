@@ -81,9 +81,7 @@ def _sample_figure(csv: str, path: Path, title: str) -> Path:
 
 def _correlation_figure(handshakes, subjects, path: Path) -> Path:
     from quadshake_cli.analysis import figures
-    from quadshake_cli.analysis.correlation import correlation_matrix, labels
-
-    from quadshake_cli.analysis.correlation import subject_features
+    from quadshake_cli.analysis.correlation import correlation_matrix, labels, subject_features
 
     short = {k: v.split(" [")[0] for k, v in labels().items()}
     corr = correlation_matrix(handshakes, subjects)
