@@ -391,6 +391,9 @@ def optimum_figure(subjects):
     ax.set_xlim(-0.7, len(groups) - 0.3)
     ax.set_ylabel(s.PARAMETER_LABELS["stiffness"])
     ax.set_title(f"passive optima (n = {int(passive.sum())})", fontsize="small")
+    if not passive.any():
+        ax.set_yticks([])
+        ax.text(0.5, 0.5, "none", transform=ax.transAxes, ha="center", color="0.4")
     fig.suptitle(f"Learned optimum of each subject (n = {len(subjects)})", fontsize="medium")
     return fig
 

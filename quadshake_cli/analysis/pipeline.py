@@ -204,9 +204,29 @@ def analyze(
         return result
     if not figures:
         csv_and_tables()
+        result.files.append(_html_report(result, data, sessions_dir, out_dir))
         return result
     t2 = time.perf_counter()
     figure_paths = run_parallel(figure_tasks(data, out_dir), workers, while_waiting=csv_and_tables)
     result.files.extend(figure_paths)
     clock["figures"] = time.perf_counter() - t2
+    result.files.append(_html_report(result, data, sessions_dir, out_dir))
     return result
+
+
+def _html_report(result: AnalysisResult, data, sessions_dir: Path, out_dir: Path) -> Path:
+    """out_dir/index.html: the tables, figures, exclusions, protocols and version in one page."""
+    from quadshake_cli import __version__
+    from quadshake_cli.analysis.html_report import protocols_of, write_html_report
+
+    subjects = [str(s) for s in data.subjects["subject"]] if len(data.subjects) else []
+    return write_html_report(
+        out_dir,
+        tables=result.tables,
+        left_out=result.left_out,
+        warnings=result.warnings,
+        protocols=protocols_of(sessions_dir, subjects),
+        n_subjects=result.n_subjects,
+        n_handshakes=result.n_handshakes,
+        version=__version__,
+    )

@@ -72,7 +72,7 @@ def analyze_folder(
     reused = f" ({result.from_cache} from earlier runs' cache)" if result.from_cache else ""
     env.message(
         f"analysed {result.n_subjects} subject(s), {result.n_handshakes} handshakes{reused}; "
-        f"{len(result.files)} files (CSVs, tables.md/.tex, figures) in {out}"
+        f"{len(result.files)} files (CSVs, tables.md/.tex, figures, index.html) in {out}"
     )
 
 

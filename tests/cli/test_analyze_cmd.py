@@ -34,6 +34,9 @@ def test_analyze_turns_sessions_into_csvs_tables_and_figures(cli, tmp_path: Path
     import pandas as pd
 
     assert len(pd.read_csv(out / "handshakes.csv")) == 33
+    page = (out / "index.html").read_text(encoding="utf-8")  # the self-contained HTML report
+    assert "bad/session.yaml" in page and page.count("data:image/png;base64,") >= 6
+    assert "optimum.png" not in page and (out / "optimum.png").is_file()  # embedded, not linked
     assert "Table II" in r.out or "Optimized" in r.out or "optimized" in r.out
 
 
