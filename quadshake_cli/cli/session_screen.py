@@ -6,6 +6,8 @@ person reads: units, what the belief's weight means, no internal state names.
 
 from __future__ import annotations
 
+import re
+
 from rich.console import Console, Group
 from rich.panel import Panel
 from rich.table import Table
@@ -35,8 +37,15 @@ def belief_rows(status: Status) -> list[tuple[str, str]]:
     if status.blind and status.phase == "validation":
         return [("belief", "hidden during blind validation (it would show the optimum)")]
     rows = []
+    best = dict(status.belief)
+    passive = all(
+        re.search(r"best 0(\.0+)? ", best.get(name, "") + " ")
+        for name in ("amplitude_cm", "frequency_hz")
+    )
     for name, value in status.belief:
         value = value.replace("w ", "weight ", 1) if value.startswith("w ") else value
+        if passive and name in ("amplitude_cm", "frequency_hz"):
+            value = re.sub(r"best 0(\.0+)? (cm|Hz)", "best: passive (a = f = 0)", value)
         rows.append((PARAMETER_WORDS.get(name, name.replace("_", " ")), value))
     return rows
 

@@ -42,6 +42,14 @@ def test_belief_rows_use_words_and_explain_the_weight():
     assert "training — trial T03 (3 of 10)" in text and "simulator (PyBullet)" in text
 
 
+def test_a_passive_best_candidate_reads_passive_not_zero():
+    rows = [("amplitude_cm", "w +0.01  best 0.00 cm"), ("frequency_hz", "w -0.94  best 0.00 Hz"),
+            ("stiffness", "w -0.33  best 30.00 N/m")]  # fmt: skip
+    text = render(status(phase="training", belief=rows))
+    assert text.count("best: passive (a = f = 0)") == 2 and "0.00 cm" not in text
+    assert "best 30.00 N/m" in text
+
+
 def test_a_replay_and_a_pending_answer_are_labelled():
     s = status(slot="B", replay=2, handshake="3.0 cm, 1.50 Hz, k 115 N/m", pending="b (B), …")
     text = render(s)
