@@ -9,7 +9,6 @@ from __future__ import annotations
 import base64
 import datetime as _dt
 import html
-import os
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
@@ -175,13 +174,9 @@ def protocols_of(sessions_dir: Path, subjects: Iterable[str]) -> list[dict]:
 
 def write_html_report(out_dir: Path, **content) -> Path:
     """Write out_dir/index.html atomically (content: report_html's keyword arguments)."""
+    from quadshake_cli.analysis.report import _write_atomic  # the tables' atomic write
+
     out_dir = Path(out_dir)
-    text = report_html(content.pop("tables"), out_dir, **content)
     path = out_dir / INDEX
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
+    _write_atomic(path, report_html(content.pop("tables"), out_dir, **content))
     return path
