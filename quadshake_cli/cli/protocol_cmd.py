@@ -28,7 +28,9 @@ def list_cmd(ctx: typer.Context) -> None:
             table.add_row(p.name, str(p.training_pairs), p.query, p.learner["model"], path.name)
         except ProtocolError as exc:
             table.add_row(path.stem, "—", "—", "—", f"invalid: {exc.key}")
-    env_of(ctx).out().print(table)
+    from quadshake_cli.cli.render import uncut
+
+    env_of(ctx).out().print(uncut(table))
 
 
 @app.command("show")

@@ -129,6 +129,14 @@ def fitted_table(
 _table = fitted_table
 
 
+def uncut(table: Table) -> Table:
+    """The same Rich table with every column folding its long words instead of cutting them
+    with "…" (a pipe or an 80-column log keeps every value)."""
+    for column in table.columns:
+        column.overflow = "fold"
+    return table
+
+
 def session_tables(summary: dict, width: int | None = None) -> list:
     """`session show`: the session's facts, its trials with answers, what happened (interruptions,
     resumes, replays), its beliefs (undone ones marked) and optimum. width: the console's columns

@@ -102,7 +102,9 @@ def try_cmd(
             "virtual hand",
             f"prefers {hand.amplitude_cm:.1f} cm at {hand.preferred_frequency_hz:.2f} Hz",
         )
-    env.out().print(table)
+    from quadshake_cli.cli.render import uncut
+
+    env.out().print(uncut(table))
 
 
 @app.command("emulate")
@@ -275,8 +277,10 @@ def check_cmd(
             f"{j.temperature_c}",
         )  # fmt: skip
     console = env.out()
-    console.print(table)
-    console.print(joints)
+    from quadshake_cli.cli.render import uncut
+
+    console.print(uncut(table))
+    console.print(uncut(joints))
     warnings = [i for i in report.items if i.status == WARN]
     for item in warnings:
         env.message(f"warning: {item.name}: {item.note}")

@@ -309,7 +309,9 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
             "yes" if s["pilot"] else "no",
             answers,
         )
-    env.out().print(table)
+    from quadshake_cli.cli.render import uncut
+
+    env.out().print(uncut(table))
 
 
 @app.command()
