@@ -26,9 +26,11 @@ FIGURE_CAPTIONS = {
     "metrics.png": "Metrics per handshake category and group, n handshakes under each box.",
     "correlation.png": "Pearson correlations across subjects, with p-values and n.",
     "beliefs/beliefs_all.png": "Belief evolution of every subject over their training answers.",
-    "sample_1.png": "A sample handshake (lowest DTW): foot height and joint torques.",
-    "sample_2.png": "A sample handshake (highest DTW).",
-    "sample_3.png": "A sample handshake (largest phase offset).",
+    **{
+        f"sample_{n}.png": f"Sample handshake {n}: foot height and joint torques (its title says "
+        "which handshake and why it was picked: lowest DTW, highest DTW or largest |ψ|)."
+        for n in (1, 2, 3)
+    },
 }
 
 STYLE = """
