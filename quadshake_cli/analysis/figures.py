@@ -122,6 +122,7 @@ def belief_overlay_figure(beliefs: Mapping[str, Sequence[Mapping[str, float]]]):
             *axes[0].get_legend_handles_labels(), loc="center left", title="subject",
             bbox_to_anchor=(right - 0.01, 0.5), fontsize="small", ncol=ncol, frameon=False,
         )  # fmt: skip
+    if any(_without_passive(v)[1].any() for _, v in paths.values()):
         fig.text(0.01, 0.01, PASSIVE_NOTE, fontsize="small", color="0.35")
     return fig
 
@@ -430,7 +431,8 @@ def validation_figure(pairs_frame):
     labels = [f"{s.PARAMETER_LABELS[p].split(' [')[0]} {d}" for p, d in cases]
     ax.set_xticks(range(len(cases)), labels)
     ax.axhline(0.5, color="0.4", ls="--", lw=1, label="chance (50 %)")
-    ax.set_ylim(0, 1.12)
+    ax.set_ylim(0, 1.3)
+    ax.set_yticks([0, 0.25, 0.5, 0.75, 1.0])
     ax.set_ylabel("Share won by the optimum")
     ax.set_xlabel("Perturbed parameter and direction")
     total_wins, total = int(decided["optimized_won"].sum()), len(decided)
@@ -439,7 +441,7 @@ def validation_figure(pairs_frame):
         f"({len(subjects)} subjects)",
         fontsize="medium",
     )
-    ax.legend(fontsize="small", loc="upper right")
+    ax.legend(fontsize="small", loc="upper center", ncol=2, frameon=False)
     return fig
 
 
