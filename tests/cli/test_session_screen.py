@@ -200,3 +200,11 @@ def test_refit_json_intervals_inside_the_ranges_and_save_beside_the_session(
     # Two answers preferring the passive side: the posterior reaches below the active range.
     assert result["interval90"]["amplitude_cm"]["below_range"] is True
     assert "1.00–" in text and "(and below the range: towards passive, a = f = 0)" in text
+
+
+def test_list_explains_its_answers_column(cli, interrupted_and_resumed):
+    r = cli("session", "list", "--sessions-dir", str(interrupted_and_resumed))
+    assert r.code == 0, r.err
+    assert "2 / 1 / 1" in r.out
+    caption = " ".join(r.out.split())
+    assert "answers: training pairs / optimized rating / validation pairs answered" in caption
