@@ -220,8 +220,12 @@ class SessionRunner:
                     robot_state="standing up, sitting, raising the paw",
                     message="",
                 )
-                with self._moving(robot):
-                    robot.prepare()
+                try:
+                    with self._moving(robot):
+                        robot.prepare()
+                except RobotFault:
+                    self._check_stop()  # q while it stood up: an operator stop, not a fault
+                    raise
                 self._check_stop()
                 self._training(robot)
                 self._optimized(robot)
