@@ -214,12 +214,12 @@ class SessionRunner:
         robot = self.make_robot()
         try:
             with robot:
-                self._show_resume_context()
                 self._show(
                     phase="preparing",
                     robot_state="standing up, sitting, raising the paw",
                     message="",
                 )
+                self._show_resume_context()
                 try:
                     with self._moving(robot):
                         robot.prepare()

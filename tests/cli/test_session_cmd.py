@@ -218,6 +218,10 @@ def test_q_stops_safely_exit_130_and_resume_finishes(cli, tmp_path: Path):
         "session", "resume", "--subject", "12", "--sessions-dir", str(tmp_path), keys="b a h a a"
     )
     assert r.code == 0, r.err
+    # the screen says what came before: the last answer, and that T02 was shaken already
+    assert "last answer: T01: A preferred (before the interruption)" in r.err
+    t02 = next(line for line in r.err.splitlines() if "waiting for the answer" in line)
+    assert "T02" in t02 and "performed before the interruption: [r] replays them" in t02
     answers = final_answers(tmp_path / "12")
     assert answers == {"T01": "A", "T02": "B", "T03": "A", "OPT": "happy", "V01": "A", "V02": "A"}
     assert summary(tmp_path / "12")["status"] == "complete"
