@@ -81,10 +81,13 @@ def _sample_figure(csv: str, path: Path, title: str) -> Path:
 
 def _correlation_figure(handshakes, subjects, path: Path) -> Path:
     from quadshake_cli.analysis import figures
-    from quadshake_cli.analysis.correlation import correlation_matrix, labels
+    from quadshake_cli.analysis.correlation import correlation_matrix, labels, subject_features
 
     short = {k: v.split(" [")[0] for k, v in labels().items()}
-    return figures.correlation_heatmap(correlation_matrix(handshakes, subjects), path, short)
+    corr = correlation_matrix(handshakes, subjects)
+    present = subject_features(handshakes, subjects)[list(corr.columns)].notna().astype(int)
+    pairwise_n = present.T @ present  # subjects with both values, per pair of columns
+    return figures.correlation_heatmap(corr, path, short, n=pairwise_n.to_numpy())
 
 
 def figure_tasks(data, out_dir: Path, samples: int = 3) -> list[Callable[[], Path]]:
@@ -97,13 +100,18 @@ def figure_tasks(data, out_dir: Path, samples: int = 3) -> list[Callable[[], Pat
     tasks: list[Callable[[], Path]] = [
         partial(figures.metric_distributions, data.handshakes, out_dir / "metrics.png")
     ]
+    path = out_dir / "correlation.png"
     if len(data.subjects) >= 3:
-        path = out_dir / "correlation.png"
         tasks.append(partial(_correlation_figure, data.handshakes, data.subjects, path))
+    else:
+        why = f"correlations across subjects need at least 3 subjects; here {len(data.subjects)}"
+        tasks.append(partial(figures.not_drawn, path, "Pearson correlation across subjects", why))
+    tasks.append(partial(figures.optimum_scatter, data.subjects, out_dir / "optimum.png"))
+    tasks.append(partial(figures.validation_wins, data.handshakes, out_dir / "validation.png"))
     for n, (label, row) in enumerate(sample_handshakes(data.handshakes, samples), start=1):
         title = (
             f"{label}: subject {row['subject']} {row['trial_id']}{row['slot']} "
-            f"{{{row['amplitude_cm']:g} cm, {row['frequency_hz']:g} Hz, {row['stiffness']:g}}}"
+            f"({row['amplitude_cm']:g} cm, {row['frequency_hz']:g} Hz, k {row['stiffness']:g} N/m)"
         )
         tasks.append(partial(_sample_figure, row["csv"], out_dir / f"sample_{n}.png", title))
     tasks.append(partial(figures.satisfaction_bars, data.subjects, out_dir / "satisfaction.png"))
@@ -204,9 +212,29 @@ def analyze(
         return result
     if not figures:
         csv_and_tables()
+        result.files.append(_html_report(result, data, sessions_dir, out_dir))
         return result
     t2 = time.perf_counter()
     figure_paths = run_parallel(figure_tasks(data, out_dir), workers, while_waiting=csv_and_tables)
     result.files.extend(figure_paths)
     clock["figures"] = time.perf_counter() - t2
+    result.files.append(_html_report(result, data, sessions_dir, out_dir))
     return result
+
+
+def _html_report(result: AnalysisResult, data, sessions_dir: Path, out_dir: Path) -> Path:
+    """out_dir/index.html: the tables, figures, exclusions, protocols and version in one page."""
+    from quadshake_cli import __version__
+    from quadshake_cli.analysis.html_report import protocols_of, write_html_report
+
+    subjects = [str(s) for s in data.subjects["subject"]] if len(data.subjects) else []
+    return write_html_report(
+        out_dir,
+        tables=result.tables,
+        left_out=result.left_out,
+        warnings=result.warnings,
+        protocols=protocols_of(sessions_dir, subjects),
+        n_subjects=result.n_subjects,
+        n_handshakes=result.n_handshakes,
+        version=__version__,
+    )

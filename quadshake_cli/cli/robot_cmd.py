@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import typer
@@ -13,6 +14,13 @@ from quadshake_cli.cli.environment import env_of
 MAX_CHECK_S = 600.0  # s, the longest `robot check --seconds` listens
 
 app = typer.Typer(help="Drive the robot backends directly.", no_args_is_help=True)
+
+BENCH_CONFIG = typer.Option(
+    None,
+    "--bench-config",
+    help="A lab's Go1 settings YAML (limits, network); its network.robot_ip / robot_port name "
+    "the robot when --robot-ip / --robot-port are not given.",
+)
 
 
 @app.command("try")
@@ -30,6 +38,7 @@ def try_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object."),
     robot_ip: str = typer.Option(None, "--robot-ip", help="The Go1's address (go1; no default)."),
     robot_port: int = typer.Option(None, "--robot-port", help="The Go1's UDP port (go1)."),
+    bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Perform one handshake (with a virtual hand on the simulator) and report what happened."""
     import numpy as np
@@ -47,7 +56,9 @@ def try_cmd(
         from quadshake_cli.hal.sim.hand import HandParams
 
         hand = HandParams.sample(np.random.default_rng([subject_seed, 0x4A1D]))
-    options = BackendOptions(backend, gui, robot_ip, robot_port, hand=hand, seed=subject_seed)
+    options = BackendOptions(
+        backend, gui, robot_ip, robot_port, hand=hand, seed=subject_seed, bench_config=bench_config
+    )
     make_robot = robot_factory(p, options)
     start = time.perf_counter()
     with make_robot() as robot:
@@ -93,7 +104,9 @@ def try_cmd(
             "virtual hand",
             f"prefers {hand.amplitude_cm:.1f} cm at {hand.preferred_frequency_hz:.2f} Hz",
         )
-    env.out().print(table)
+    from quadshake_cli.cli.render import uncut
+
+    env.out().print(uncut(table))
 
 
 @app.command("emulate")
@@ -245,6 +258,7 @@ def check_cmd(
         "--local-ip",
         help="This computer's address to bind (default: the one routed to the robot).",
     ),
+    bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Pre-flight check: link, packet rate, drops, battery, joints, temperatures (damping only)."""
     from quadshake_cli.hal.go1.check import FAIL, WARN, run_check
@@ -253,9 +267,15 @@ def check_cmd(
     from quadshake_cli.hal.robot import BackendUnavailable, RobotFault
 
     env = env_of(ctx)
+    if bench_config is not None and (robot_ip is None or robot_port is None):
+        from quadshake_cli.study.backends import BackendOptions, robot_address
+
+        named = BackendOptions("go1", robot_ip=robot_ip, robot_port=robot_port)
+        robot_ip, robot_port = robot_address(replace(named, bench_config=bench_config))
     if robot_ip is None or robot_port is None:
         raise BackendUnavailable(
             "robot check needs the robot's address: give --robot-ip and --robot-port "
+            "or a --bench-config naming it "
             "(there is no default address; for the emulator: --robot-ip 127.0.0.1 --robot-port 8007)"
         )
     if not 0 < seconds <= MAX_CHECK_S:
@@ -266,7 +286,7 @@ def check_cmd(
         address = RobotAddress(robot_ip, robot_port)
     except LinkError as exc:
         raise BackendUnavailable(str(exc)) from exc
-    settings = load_go1_settings()
+    settings = load_go1_settings(bench_config=bench_config)
     report = run_check(
         address,
         seconds,
@@ -296,8 +316,10 @@ def check_cmd(
             f"{j.temperature_c}",
         )  # fmt: skip
     console = env.out()
-    console.print(table)
-    console.print(joints)
+    from quadshake_cli.cli.render import uncut
+
+    console.print(uncut(table))
+    console.print(uncut(joints))
     warnings = [i for i in report.items if i.status == WARN]
     for item in warnings:
         env.message(f"warning: {item.name}: {item.note}")

@@ -36,6 +36,27 @@ def _hold(ctx: typer.Context, env: Environment, lock) -> None:
         env.message(f"note: {note}")
 
 
+SUBJECT_ARG = typer.Argument(
+    None, metavar="SUBJECT", help="Subject ID, e.g. 07 (letters, digits, - _); or --subject."
+)
+SUBJECT_OPT = typer.Option(None, "--subject", help="Subject ID (the same as the argument).")
+
+
+def subject_of(positional: str | None, option: str | None) -> str:
+    """The subject from `quadshake session CMD 07` or `… CMD --subject 07` (either, not two)."""
+    if positional is not None and option is not None and positional != option:
+        raise typer.BadParameter(
+            f"two subjects given: {positional!r} and --subject {option!r}; give one",
+            param_hint="SUBJECT",
+        )
+    subject = positional if positional is not None else option
+    if subject is None:
+        raise typer.BadParameter(
+            "missing: give it as an argument (e.g. 07) or as --subject 07", param_hint="SUBJECT"
+        )
+    return subject
+
+
 def _ask_line(env: Environment, prompt: str) -> str:
     env.message(prompt)
     line = env.input_stream().readline()
@@ -57,22 +78,7 @@ def _metadata(
 ) -> dict:
     from quadshake_cli.study.errors import MissingAnswer, StudyError
 
-    if group is None:
-        if virtual or unattended:
-            group = "undisclosed"
-        else:
-            while group not in GROUPS.values():
-                key = _ask_line(
-                    env, "group for the tables: [f] female  [m] male  [x] prefer not to say"
-                )
-                group = GROUPS.get(key.lower()[:1])
-    elif group not in GROUPS.values():
-        raise StudyError(f"--group {group!r}: use female, male or undisclosed")
-    if age is None and not (virtual or unattended):
-        text = _ask_line(env, "age in years (empty: not given)")
-        age = int(text) if text.isdigit() else None
-    if operator is None and not (virtual or unattended):
-        operator = _ask_line(env, "operator initials") or None
+    # Consent first: without it nothing else is asked and nothing is recorded.
     if consent is None:
         if virtual:
             consent = True
@@ -82,6 +88,19 @@ def _metadata(
             consent = _ask_line(env, "consent form signed? [y/n]").lower().startswith("y")
     if not consent:
         raise StudyError("consent not confirmed: a session needs the subject's signed consent")
+    if group is None:
+        if virtual or unattended:
+            group = "undisclosed"
+        else:
+            while group not in GROUPS.values():
+                key = _ask_line(
+                    env, "group for the tables: [f] female  [m] male  [x] prefer not to say"
+                )
+                group = GROUPS.get(key.lower()[:1])
+    if age is None and not (virtual or unattended):
+        age = _ask_age(env)
+    if operator is None and not (virtual or unattended):
+        operator = _ask_line(env, "operator initials") or None
     return {
         "group": group,
         "age": age,
@@ -89,6 +108,26 @@ def _metadata(
         "consent": True,
         "consent_note": "virtual subject" if virtual else "confirmed by the operator",
     }
+
+
+def _ask_age(env: Environment) -> int | None:
+    """Age in whole years, asked until it is a number from 1 to 129 or left empty."""
+    while True:
+        text = _ask_line(env, "age in years (empty: not given)")
+        if text == "":
+            return None
+        if text.isdigit() and 0 < int(text) < 130:
+            return int(text)
+        env.message(f"{text!r} is not an age in years: type digits, e.g. 34, or leave it empty")
+
+
+def _check_group(group: str | None) -> str | None:
+    """--group as given: female, male or undisclosed (a usage error, exit 2, otherwise)."""
+    if group is not None and group not in GROUPS.values():
+        raise typer.BadParameter(
+            f"{group!r}: use female, male or undisclosed", param_hint="'--group'"
+        )
+    return group
 
 
 def _responder(env: Environment, virtual_subject: int | None, no_input: bool, protocol):
@@ -100,9 +139,14 @@ def _responder(env: Environment, virtual_subject: int | None, no_input: bool, pr
 
 
 def _run(env: Environment, runner, records) -> None:
+    import contextlib
+
     from quadshake_cli.cli.session_screen import SessionScreen
 
-    with SessionScreen(env.err()) as screen:
+    close_keys = getattr(runner.responder, "close", None)
+    with SessionScreen(env.err()) as screen, contextlib.ExitStack() as stack:
+        if close_keys is not None:
+            stack.callback(close_keys)  # the terminal gets its echo back, even after a fault
         runner.view = screen
         session = runner.run()
     from quadshake_cli.study.session import handshake_from
@@ -133,16 +177,18 @@ def _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_confi
 @app.command()
 def start(
     ctx: typer.Context,
-    subject: str = typer.Option(
-        ..., "--subject", help="Subject ID, e.g. 07 (letters, digits, - _)."
-    ),
+    subject_arg: str = SUBJECT_ARG,
+    subject_opt: str = SUBJECT_OPT,
     protocol: str = typer.Option("chappuis2024", "--protocol", help="Protocol name or YAML file."),
     backend: str = BACKEND,
     sessions_dir: Path = SESSIONS_DIR,
     operator: str = typer.Option(None, "--operator", help="Operator initials."),
     seed: int = typer.Option(None, "--seed", help="Seed of the subject's candidates and orders."),
     group: str = typer.Option(
-        None, "--group", help="female, male or undisclosed (for the tables)."
+        None,
+        "--group",
+        help="female, male or undisclosed (for the tables).",
+        callback=_check_group,
     ),
     age: int = typer.Option(None, "--age", help="Age in years."),
     consent: bool = typer.Option(
@@ -164,6 +210,7 @@ def start(
     from quadshake_cli.study.runner import SessionRunner
 
     env = env_of(ctx)
+    subject = subject_of(subject_arg, subject_opt)
     p = load_protocol(protocol)
     records = SessionRecords(sessions_dir, subject)
     _hold(ctx, env, subject_lock(sessions_dir, subject))  # one process per subject
@@ -202,7 +249,8 @@ def start(
 @app.command()
 def resume(
     ctx: typer.Context,
-    subject: str = typer.Option(..., "--subject", help="The subject to continue."),
+    subject_arg: str = SUBJECT_ARG,
+    subject_opt: str = SUBJECT_OPT,
     backend: str = BACKEND,
     sessions_dir: Path = SESSIONS_DIR,
     virtual_subject: int = VIRTUAL,
@@ -224,6 +272,7 @@ def resume(
     from quadshake_cli.study.runner import SessionRunner
 
     env = env_of(ctx)
+    subject = subject_of(subject_arg, subject_opt)
     records = SessionRecords(sessions_dir, subject).require()
     _hold(ctx, env, subject_lock(sessions_dir, subject))  # one process per subject
     runner = SessionRunner(records)
@@ -261,9 +310,12 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
     from quadshake_cli.study.session import Session
 
     env = env_of(ctx)
-    table = Table(title=f"Sessions in {sessions_dir}")
+    table = Table(
+        title=f"Sessions in {sessions_dir}",
+        caption="answers: training pairs / optimized rating / validation pairs answered",
+    )
     for column in ("subject", "status", "date", "backend", "pilot", "answers"):
-        table.add_column(column)
+        table.add_column(column, overflow="fold")
     folders = (
         sorted(p for p in Path(sessions_dir).iterdir() if p.is_dir() and p.name[:1] != ".")
         if Path(sessions_dir).is_dir()
@@ -274,9 +326,9 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
             records = SessionRecords(sessions_dir, folder.name).require()
             s = Session.from_events(records.events()).summary()
         except (StudyError, ValueError, KeyError) as exc:
-            table.add_row(folder.name, "unreadable", "", "", "", str(exc)[:40])
+            table.add_row(folder.name, "unreadable", "", "", "", str(exc))
             continue
-        answers = "/".join(str(v) for v in s["answers"].values())
+        answers = " / ".join(str(v) for v in s["answers"].values())
         table.add_row(
             s["subject"],
             s["status"],
@@ -285,13 +337,16 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
             "yes" if s["pilot"] else "no",
             answers,
         )
-    env.out().print(table)
+    from quadshake_cli.cli.render import uncut
+
+    env.out().print(uncut(table))
 
 
 @app.command()
 def show(
     ctx: typer.Context,
-    subject: str = typer.Argument(..., help="Subject ID."),
+    subject_arg: str = SUBJECT_ARG,
+    subject_opt: str = SUBJECT_OPT,
     sessions_dir: Path = SESSIONS_DIR,
 ) -> None:
     """One session: trials, answers, belief, optimum, rating."""
@@ -299,29 +354,60 @@ def show(
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.truth import session_truth
 
+    subject = subject_of(subject_arg, subject_opt)
     records = SessionRecords(sessions_dir, subject).require()
     records.check_summary()  # a corrupted summary is reported, never rewritten
     summary, notes = session_truth(records.path)  # what the events say, whatever session.yaml says
     for note in notes:
         env_of(ctx).message(f"warning: {note}")
     console = env_of(ctx).out()
-    for renderable in session_tables(summary):
+    for renderable in session_tables(summary, width=console.width):
         console.print(renderable)
+
+
+def _check_model(model: str) -> str:
+    from quadshake_cli.study.refit import MODELS
+
+    if model not in MODELS:
+        raise typer.BadParameter(
+            f"{model!r}: choose linear, ideal-point or ideal-point-lead", param_hint="'--model'"
+        )
+    return model
 
 
 @app.command()
 def refit(
     ctx: typer.Context,
-    subject: str = typer.Argument(..., help="Subject ID."),
+    subject_arg: str = SUBJECT_ARG,
+    subject_opt: str = SUBJECT_OPT,
     model: str = typer.Option(
-        "ideal-point", "--model", help="linear, ideal-point or ideal-point-lead."
+        "ideal-point",
+        "--model",
+        help="linear, ideal-point or ideal-point-lead.",
+        callback=_check_model,
     ),
     sessions_dir: Path = SESSIONS_DIR,
+    as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object."),
+    save: bool = typer.Option(
+        False,
+        "--save",
+        help="Also write refit-MODEL.yaml in the subject's folder (session.yaml is never touched).",
+    ),
 ) -> None:
     """Refit a session's training answers under another model and print that model's optimum."""
-    from quadshake_cli.study.records import SessionRecords
+    import json
+
+    from quadshake_cli.study.records import SessionRecords, atomic_write_text
     from quadshake_cli.study.refit import refit_session
 
+    env = env_of(ctx)
+    subject = subject_of(subject_arg, subject_opt)
     records = SessionRecords(sessions_dir, subject).require()
     result = refit_session(records, model)
-    env_of(ctx).data(result.describe())
+    if save:
+        import yaml
+
+        path = records.path / f"refit-{result.model}.yaml"
+        atomic_write_text(path, yaml.safe_dump(result.as_dict(), sort_keys=False))
+        env.message(f"refit saved in {path} (the session's own records are unchanged)")
+    env.data(json.dumps(result.as_dict()) if as_json else result.describe())

@@ -218,6 +218,10 @@ def test_q_stops_safely_exit_130_and_resume_finishes(cli, tmp_path: Path):
         "session", "resume", "--subject", "12", "--sessions-dir", str(tmp_path), keys="b a h a a"
     )
     assert r.code == 0, r.err
+    # the screen says what came before: the last answer, and that T02 was shaken already
+    assert "last answer: T01: A preferred (before the interruption)" in r.err
+    t02 = next(line for line in r.err.splitlines() if "waiting for the answer" in line)
+    assert "T02" in t02 and "performed before the interruption: [r] replays them" in t02
     answers = final_answers(tmp_path / "12")
     assert answers == {"T01": "A", "T02": "B", "T03": "A", "OPT": "happy", "V01": "A", "V02": "A"}
     assert summary(tmp_path / "12")["status"] == "complete"
@@ -234,7 +238,7 @@ def test_list_show_refit_and_a_corrupted_summary(cli, tmp_path: Path):
     assert shown.code == 0 and "T02" in shown.out and "optimum" in shown.out
     refit = cli("session", "refit", "21", "--model", "ideal-point", "--sessions-dir", str(tmp_path))
     assert refit.code == 0, refit.err
-    assert "90 % credible interval of amplitude_cm" in refit.out
+    assert "90 % credible interval of amplitude: " in refit.out
     lead = cli(
         "session", "refit", "21", "--model", "ideal-point-lead", "--sessions-dir", str(tmp_path)
     )
