@@ -29,6 +29,16 @@ def _workers(workers: int | None) -> int:
     return max(1, workers if workers is not None else (os.cpu_count() or 1))
 
 
+def physics_option(default: str):
+    return typer.Option(
+        default,
+        "--physics",
+        help="none: the choice model only, through the same session runner on a robot that "
+        "performs each handshake without simulating it (seconds per study; no physical metrics); "
+        "pybullet: every handshake simulated and recorded (metrics; ~25 s per subject).",
+    )
+
+
 def run_study(
     env: Environment,
     protocol,
@@ -38,9 +48,11 @@ def run_study(
     workers: int,
     seed: int,
     scheduler: str | None,
+    physics: str,
     label: str = "",
 ):
-    """Run `subjects` virtual subjects into out/sessions with a progress bar; return outcomes."""
+    """Run `subjects` virtual subjects into out/sessions with a progress bar; return outcomes.
+    A rerun with the same arguments continues the study (complete subjects are kept)."""
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -49,18 +61,18 @@ def run_study(
         TimeRemainingColumn,
     )
 
-    from quadshake_cli.study.simulate import make_tasks, run_tasks
+    from quadshake_cli.study import simulate as study
 
+    study.check_physics(physics)
     sessions = out / "sessions"
-    sessions.mkdir(parents=True, exist_ok=True)
-    existing = [p.name for p in sessions.iterdir()]
-    if existing:
-        from quadshake_cli.study.errors import SessionExists
-
-        raise SessionExists(
-            f"{sessions} already holds sessions ({existing[0]}, …); choose a new --out"
+    manifest = study.study_manifest(protocol, cohort, seed, physics)
+    continuing = study.claim_folder(sessions, manifest)
+    tasks = study.make_tasks(protocol, cohort, subjects, seed, sessions, physics)
+    if continuing:
+        kept = len(study.finished_subjects(tasks))
+        env.message(
+            f"continuing the study in {sessions}: {kept} of {len(tasks)} subjects already complete"
         )
-    tasks = make_tasks(protocol, cohort, subjects, seed, sessions)
     columns = (
         TextColumn("{task.description}"),
         BarColumn(),
@@ -76,7 +88,7 @@ def run_study(
             if not outcome.ok:
                 env.message(f"subject {outcome.subject} failed twice: {outcome.error}")
 
-        outcomes = run_tasks(tasks, workers, scheduler, on_done=done)
+        outcomes = study.run_study(tasks, workers, scheduler, on_done=done)
     return outcomes
 
 
@@ -92,8 +104,10 @@ def simulate(
     workers: int = WORKERS,
     seed: int = SEED,
     scheduler: str = SCHEDULER,
+    physics: str = physics_option("pybullet"),
 ) -> None:
-    """Run a whole simulated study through the session runner, then analyse it."""
+    """Run a whole simulated study through the session runner, then analyse it. Rerun the same
+    command after a kill to continue it."""
     if ctx.invoked_subcommand is not None:
         return
     from quadshake_cli.cli.analyze_cmd import analyze_folder
@@ -102,7 +116,7 @@ def simulate(
 
     env = env_of(ctx)
     p, c = load_protocol(protocol), load_cohort(cohort)
-    outcomes = run_study(env, p, c, subjects, out, _workers(workers), seed, scheduler)
+    outcomes = run_study(env, p, c, subjects, out, _workers(workers), seed, scheduler, physics)
     ok = sum(o.ok for o in outcomes)
     env.message(f"{ok} of {len(outcomes)} subjects complete; records in {out / 'sessions'}")
     analyze_folder(
@@ -125,6 +139,7 @@ def compare(
     workers: int = WORKERS,
     seed: int = SEED,
     scheduler: str = SCHEDULER,
+    physics: str = physics_option("none"),
 ) -> None:
     """Run the same virtual subjects under each protocol and rank the protocols, with intervals."""
     from quadshake_cli.cli.render import comparison_table
@@ -142,7 +157,7 @@ def compare(
     for n, p in enumerate(loaded):
         folder = out / f"{n + 1}-{p.name}"
         outcomes = run_study(
-            env, p, c, subjects, folder, _workers(workers), seed, scheduler, label=f"{p.name}"
+            env, p, c, subjects, folder, _workers(workers), seed, scheduler, physics, p.name
         )
         results.append(summarize(p.name, study_figures(outcomes)["subjects"], seed))
     table, markdown = comparison_table(results)

@@ -1,12 +1,25 @@
-"""In-silico studies: many virtual subjects through the same session runner on the simulator.
+"""In-silico studies: many virtual subjects through the same session runner, with or without physics.
 
 `run_subject` is the task: a plain function of a picklable `SubjectTask`, so it runs the same in a
-local process pool and on a Dask cluster. A subject that fails is retried once (its partial
-records are kept aside as <id>.failed-N, never deleted) and reported; the others finish.
+local process pool and on a Dask cluster. Every subject goes through `SessionRunner` with its
+protocol, learner and `VirtualSubject`; only the Robot differs:
+
+- ``physics="pybullet"``: `SimRobot` (backend "sim"), one folder of records per subject with a CSV
+  per handshake, for the physical metrics;
+- ``physics="none"``: `hal.instant.InstantRobot` (backend "instant"), which performs a handshake
+  without simulating it, on `compact.MemoryRecords`; complete subjects go to one file per study
+  (`compact.StudyFile`). The answers, plans, optimum and rating are those of the physics path for
+  the same seed: a virtual subject's answers depend only on the handshake parameters.
+
+A subject that fails is retried once (its partial records are kept aside as <id>.failed-N, never
+deleted) and reported; the others finish. `run_study` continues a killed study: the subjects that
+are complete are kept, an interrupted pybullet subject is resumed from its events, the others run.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import time
 import traceback
 from collections.abc import Callable, Iterable
@@ -17,13 +30,16 @@ from typing import Any
 import numpy as np
 
 SEED_SUBJECT = 0x5C0
+#: --physics → the session backend recorded with the subject
+PHYSICS_BACKENDS = {"none": "instant", "pybullet": "sim"}
+MANIFEST_FILE = "study.json"
 
 
 @dataclass(frozen=True)
 class SubjectTask:
     """One virtual subject: index (0-based), subject ID, seed, the protocol as a mapping (validated
-    again in the worker), its sha256, the subject's description drawn from the cohort, and where
-    the records go."""
+    again in the worker), its sha256, the subject's description drawn from the cohort, where
+    the records go, and the physics ("none" or "pybullet")."""
 
     index: int
     subject: str
@@ -32,10 +48,13 @@ class SubjectTask:
     protocol_sha256: str
     description: dict
     sessions_dir: str
+    physics: str = "pybullet"
 
 
 @dataclass
 class SubjectOutcome:
+    """ok: the subject is complete; attempts: runs it took here (0: kept from an earlier run)."""
+
     subject: str
     ok: bool
     attempts: int
@@ -43,9 +62,25 @@ class SubjectOutcome:
     error: str = ""
     summary: dict = field(default_factory=dict)
 
+    @property
+    def kept(self) -> bool:
+        return self.ok and self.attempts == 0
 
-def make_tasks(protocol, cohort, subjects: int, seed: int, sessions_dir: Path) -> list[SubjectTask]:
-    """The same seed gives the same subjects (descriptions and session seeds)."""
+
+def check_physics(physics: str) -> str:
+    if physics not in PHYSICS_BACKENDS:
+        from quadshake_cli.study.errors import StudyError
+
+        raise StudyError(f"unknown --physics {physics!r}; choose none or pybullet")
+    return physics
+
+
+def make_tasks(
+    protocol, cohort, subjects: int, seed: int, sessions_dir: Path, physics: str = "pybullet"
+) -> list[SubjectTask]:
+    """The same seed gives the same subjects (descriptions and session seeds), whatever the
+    physics and however many subjects are asked for (subject i depends only on seed and i)."""
+    check_physics(physics)
     tasks = []
     for i in range(subjects):
         rng = np.random.default_rng([seed, SEED_SUBJECT, i])
@@ -58,16 +93,16 @@ def make_tasks(protocol, cohort, subjects: int, seed: int, sessions_dir: Path) -
                 protocol_sha256=protocol.sha256,
                 description=cohort.draw(rng, protocol.ranges),
                 sessions_dir=str(sessions_dir),
+                physics=physics,
             )
         )
     return tasks
 
 
 def run_subject(task: SubjectTask) -> dict:
-    """Run one virtual subject's whole session on the simulator; return its summary."""
+    """Run (or continue) one virtual subject's whole session; return its summary."""
     from quadshake_cli.study.backends import BackendOptions, robot_factory
     from quadshake_cli.study.protocol import protocol_from_mapping
-    from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.responders import VirtualSubject
     from quadshake_cli.study.runner import SessionRunner
 
@@ -75,10 +110,22 @@ def run_subject(task: SubjectTask) -> dict:
         task.protocol, source=f"simulate:{task.subject}", sha256=task.protocol_sha256
     )
     subject = VirtualSubject.from_description(task.seed, task.description, protocol.ranges)
-
-    make_robot = robot_factory(protocol, BackendOptions("sim", hand=subject.hand, seed=task.seed))
-    records = SessionRecords(Path(task.sessions_dir), task.subject)
+    backend = PHYSICS_BACKENDS[check_physics(task.physics)]
+    hand = subject.hand if task.physics == "pybullet" else None
+    make_robot = robot_factory(protocol, BackendOptions(backend, hand=hand, seed=task.seed))
+    records = _records(task)
     runner = SessionRunner(records, make_robot, subject)
+    if task.physics == "pybullet" and _has_events(records):
+        from quadshake_cli.study.session import Session
+
+        session = Session.from_events(records.events())
+        if session.status == "complete":  # killed after its last event: the summary may lag
+            records.write_summary(session.summary())
+            return session.summary()
+        runner.resume(backend)
+        return runner.run().summary()
+    if task.physics == "pybullet" and records.path.exists():
+        _set_aside(task, "partial")  # a kill before the first event: nothing to continue
     metadata = {
         "group": task.description["group"],
         "age": None,
@@ -87,17 +134,40 @@ def run_subject(task: SubjectTask) -> dict:
         "consent_note": "virtual subject",
         "virtual_subject": subject.describe(),
         "cohort_index": task.index,
+        "physics": task.physics,
     }
     runner.start(
-        protocol, seed=task.seed, backend="sim", metadata=metadata, simulated=True, pilot=True
+        protocol, seed=task.seed, backend=backend, metadata=metadata, simulated=True, pilot=True
     )
     return runner.run().summary()
 
 
-def _set_aside(task: SubjectTask, attempt: int) -> None:
+def _records(task: SubjectTask):
+    if task.physics == "none":
+        from quadshake_cli.study.compact import MemoryRecords
+
+        return MemoryRecords(Path(task.sessions_dir), task.subject)
+    from quadshake_cli.study.records import SessionRecords
+
+    return SessionRecords(Path(task.sessions_dir), task.subject)
+
+
+def _has_events(records) -> bool:
+    from quadshake_cli.study.records import EVENTS_FILE
+
+    path = records.path / EVENTS_FILE
+    return path.is_file() and bool(records.events())
+
+
+def _set_aside(task: SubjectTask, label: str) -> None:
+    """Rename the subject's folder to <id>.<label>-N (the first free N): kept, never deleted."""
     folder = Path(task.sessions_dir) / task.subject
-    if folder.exists():
-        folder.rename(folder.with_name(f"{task.subject}.failed-{attempt}"))
+    if not folder.exists():
+        return
+    n = 1
+    while (target := folder.with_name(f"{task.subject}.{label}-{n}")).exists():
+        n += 1
+    folder.rename(target)
 
 
 def run_with_retry(
@@ -115,7 +185,7 @@ def run_with_retry(
         except Exception as exc:  # a failing subject must not stop the others
             error = f"{type(exc).__name__}: {exc}"
             last = traceback.format_exc(limit=3)
-            _set_aside(task, attempt)
+            _set_aside(task, "failed")
     return SubjectOutcome(
         task.subject,
         False,
@@ -157,6 +227,123 @@ def run_tasks(
                 done(future.result())
     order = {t.subject: t.index for t in tasks}
     return sorted(outcomes, key=lambda o: order[o.subject])
+
+
+def study_manifest(protocol, cohort, seed: int, physics: str) -> dict[str, Any]:
+    """What makes a study the same study: protocol and cohort (by content), seed and physics."""
+    cohort_text = json.dumps(cohort.mapping or {}, sort_keys=True, default=str)
+    return {
+        "protocol": protocol.name,
+        "protocol_sha256": protocol.sha256,
+        "cohort": cohort.name,
+        "cohort_sha256": hashlib.sha256(cohort_text.encode()).hexdigest(),
+        "seed": int(seed),
+        "physics": physics,
+    }
+
+
+def claim_folder(sessions_dir: Path, manifest: dict[str, Any]) -> bool:
+    """Make sessions_dir this study's, or check that it already is (a rerun continues it).
+
+    Returns True when the folder held this study already. Raises SessionExists when it holds
+    records of another study (other protocol, cohort, seed or physics) or records without a
+    manifest: they are never mixed with new ones.
+    """
+    from quadshake_cli.study.errors import SessionExists
+    from quadshake_cli.study.records import atomic_write_text
+
+    folder = Path(sessions_dir)
+    path = folder / MANIFEST_FILE
+    if path.is_file():
+        try:
+            before = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            raise SessionExists(f"{path} cannot be read; choose a new --out") from None
+        changed = [k for k in manifest if before.get(k) != manifest[k]]
+        if changed:
+            k = changed[0]
+            raise SessionExists(
+                f"{folder} holds a study with {k} {before.get(k)!r}, not {manifest[k]!r}; "
+                "rerun with the same arguments to continue it, or choose a new --out"
+            )
+        return True
+    folder.mkdir(parents=True, exist_ok=True)
+    existing = sorted(p.name for p in folder.iterdir())
+    if existing:
+        raise SessionExists(
+            f"{folder} already holds records ({existing[0]}, …) of no known study; "
+            "choose a new --out"
+        )
+    atomic_write_text(path, json.dumps(manifest, indent=2) + "\n")
+    return False
+
+
+def finished_subjects(tasks: list[SubjectTask]) -> dict[str, dict]:
+    """subject → summary of the tasks' subjects that are already complete on disk."""
+    if not tasks:
+        return {}
+    folder = Path(tasks[0].sessions_dir)
+    if tasks[0].physics == "none":
+        from quadshake_cli.study.compact import read_study_file
+
+        done = read_study_file(folder)
+        return {t.subject: done[t.subject] for t in tasks if t.subject in done}
+    from quadshake_cli.study.records import SESSION_FILE, SessionRecords
+
+    out = {}
+    for t in tasks:
+        if not (folder / t.subject / SESSION_FILE).is_file():
+            continue
+        try:
+            summary = SessionRecords(folder, t.subject).read_summary()
+        except Exception:  # an unreadable summary: run_subject rebuilds it from the events
+            continue
+        if summary.get("status") == "complete":
+            out[t.subject] = summary
+    return out
+
+
+def run_study(
+    tasks: list[SubjectTask],
+    workers: int,
+    scheduler: str | None = None,
+    on_done: Callable[[SubjectOutcome], None] | None = None,
+    run: Callable[[SubjectTask], dict] = run_subject,
+) -> list[SubjectOutcome]:
+    """run_tasks for the subjects not yet complete; the complete ones are kept (attempts 0).
+
+    With physics "none" each complete subject is appended to the study file as it arrives (this
+    process is its only writer, under a lock); with "pybullet" the workers write the subject
+    folders and an interrupted subject is resumed from its events.
+    """
+    if not tasks:
+        return []
+    import contextlib
+
+    from quadshake_cli.study.compact import StudyFile
+
+    compact = tasks[0].physics == "none"
+    with StudyFile(Path(tasks[0].sessions_dir)) if compact else contextlib.nullcontext() as study:
+        done = finished_subjects(tasks)  # read under the study file's lock
+        kept = [
+            SubjectOutcome(t.subject, True, 0, 0.0, summary=done[t.subject])
+            for t in tasks
+            if t.subject in done
+        ]
+        for outcome in kept:
+            if on_done:
+                on_done(outcome)
+
+        def store(outcome: SubjectOutcome) -> None:
+            if compact and outcome.ok:
+                study.add(outcome.summary)
+            if on_done:
+                on_done(outcome)
+
+        todo = [t for t in tasks if t.subject not in done]
+        outcomes = run_tasks(todo, workers, scheduler, on_done=store, run=run)
+    order = {t.subject: t.index for t in tasks}
+    return sorted(kept + outcomes, key=lambda o: order[o.subject])
 
 
 def _dask(tasks: list[SubjectTask], scheduler: str, run) -> Iterable[SubjectOutcome]:
