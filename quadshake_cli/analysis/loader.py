@@ -11,6 +11,12 @@ and the handshake CSVs it lists; it never imports the study package, only its fi
 - ``beliefs``: one entry per update, physical-unit parameters in ``ideal_point`` or ``best``;
 - ``optimum.handshake``, ``rating``.
 
+A study simulated without physics (`simulate --physics none`) keeps its complete subjects in one
+file, ``<sessions>/insilico.jsonl``: one JSON line per subject, ``{"format": "quadshake-insilico",
+"version": 1, "subject": …, "summary": {…}}`` where ``summary`` has the session.yaml schema, its
+``metadata.physics`` is ``none`` and its recordings have no CSV. Its handshakes get the ``physics``
+column "none" and no metrics (NaN): choice outcomes only, never mixed with physical metrics.
+
 A handshake replayed at the subject's request has several recordings; its row uses the last one (what
 the answer was given after) and counts the replays. A malformed summary skips its subject; an
 unreadable CSV leaves its row's metrics NaN. Either way one warning names the file.
@@ -22,6 +28,7 @@ import math
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +38,9 @@ from quadshake_cli.analysis.handshake_metrics import METRIC_KEYS
 from quadshake_cli.analysis.metrics_cache import MetricsCache
 
 SESSION_FILE = "session.yaml"
+STUDY_FILE = "insilico.jsonl"  # physics-free studies: one summary per JSON line
+STUDY_FORMAT = "quadshake-insilico"
+NO_PHYSICS = "none"
 
 
 @dataclass
@@ -79,7 +89,9 @@ def _chosen(phase: str, slot: str, answer) -> float | bool:
 def session_rows(summary: dict, folder: Path) -> tuple[list[dict], dict, list[dict[str, float]]]:
     """(handshake rows with their CSV paths, the subject row, the belief history) of one summary."""
     subject = str(summary["subject"])
-    group = (summary.get("metadata") or {}).get("group") or "undisclosed"
+    metadata = summary.get("metadata") or {}
+    group = metadata.get("group") or "undisclosed"
+    physics = physics_of(summary)
     if group not in s.GROUPS:
         raise MalformedSession(f"group {group!r} is not one of {', '.join(s.GROUPS)}")
     rows = []
@@ -111,7 +123,8 @@ def session_rows(summary: dict, folder: Path) -> tuple[list[dict], dict, list[di
                     "is_passive": params["amplitude_cm"] == 0.0 and params["frequency_hz"] == 0.0,
                     "chosen": _chosen(phase, slot, trial.get("answer")),
                     "replays": replays.get(slot, 0),
-                    "csv": str(folder / last[slot]["csv"]),
+                    "csv": "" if physics == NO_PHYSICS else str(folder / last[slot]["csv"]),
+                    "physics": physics,
                 }
             )
     validation = [r for r in rows if r["phase"] == "validation" and r["category"] == "optimized"]
@@ -128,6 +141,7 @@ def session_rows(summary: dict, folder: Path) -> tuple[list[dict], dict, list[di
         "status": summary.get("status"),
         "pilot": bool(summary.get("pilot")),
         "simulated": bool(summary.get("simulated")),
+        "physics": physics,
     }
     beliefs = []
     for b in summary.get("beliefs") or []:
@@ -135,6 +149,40 @@ def session_rows(summary: dict, folder: Path) -> tuple[list[dict], dict, list[di
         if all(p in point for p in s.PARAMETERS):
             beliefs.append({p: float(point[p]) for p in s.PARAMETERS})
     return rows, subject_row, beliefs
+
+
+def physics_of(summary: dict) -> str:
+    """ "none" for a session run without physics, else its backend (sim, go1): where the
+    handshakes were physically performed and recorded."""
+    if (summary.get("metadata") or {}).get("physics") == NO_PHYSICS:
+        return NO_PHYSICS
+    return str(summary.get("backend") or "unknown")
+
+
+def _study_file_summaries(path: Path, warnings: list[str]) -> list[tuple[str, dict]]:
+    """(subject, summary) of each line of an insilico.jsonl; a torn last line is ignored, any other
+    bad line is skipped with one warning."""
+    import json
+
+    try:
+        lines = path.read_text(encoding="utf-8").split("\n")
+    except (OSError, UnicodeDecodeError) as exc:
+        warnings.append(f"{path}: skipped, cannot read it ({type(exc).__name__})")
+        return []
+    out = []
+    for number, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            entry = json.loads(line)
+            if entry.get("format") != STUDY_FORMAT or not isinstance(entry.get("summary"), dict):
+                raise ValueError(f"not a {STUDY_FORMAT} line")
+        except (ValueError, AttributeError) as exc:
+            if number < len(lines):  # the unterminated last line of a kill mid-write is expected
+                warnings.append(f"{path}: line {number} skipped ({exc})")
+            continue
+        out.append((str(entry["summary"].get("subject", entry.get("subject"))), entry["summary"]))
+    return out
 
 
 def _read_summary(path: Path) -> dict:
@@ -177,12 +225,19 @@ def load_sessions(
     subject_rows: list[dict] = []
     data = StudyData(handshakes=None, subjects=None)
     wanted = set(subjects) if subjects else None
-    for path in sorted(root.glob(f"*/{SESSION_FILE}")):
-        sid = path.parent.name
+    sources: list[tuple[str, Path, Callable[[], dict]]] = [
+        (path.parent.name, path, partial(_read_summary, path))
+        for path in sorted(root.glob(f"*/{SESSION_FILE}"))
+    ]
+    study_file = root / STUDY_FILE
+    if study_file.is_file():
+        for sid, summary in sorted(_study_file_summaries(study_file, data.warnings)):
+            sources.append((sid, study_file, partial(dict, summary)))
+    for sid, path, read in sources:
         if wanted is not None and sid not in wanted:
             continue
         try:
-            summary = _read_summary(path)
+            summary = read()
             if summary.get("status") != "complete" and not include_incomplete:
                 data.left_out[sid] = f"status {summary.get('status')!r}"
                 continue
@@ -196,20 +251,24 @@ def load_sessions(
         rows.extend(hs)
         subject_rows.append(subject_row)
         data.beliefs[str(summary["subject"])] = beliefs
+    physical = [r for r in rows if r["physics"] != NO_PHYSICS]
     outcomes = analyse_files(
-        [Job(Path(r["csv"]), bool(r["is_passive"])) for r in rows],
+        [Job(Path(r["csv"]), bool(r["is_passive"])) for r in physical],
         workers=workers,
         while_waiting=None if while_computing is None else lambda: while_computing(data),
         cache=cache,
         announce=announce,
     )
-    for row, outcome in zip(rows, outcomes, strict=True):
+    for row in rows:
+        if row["physics"] == NO_PHYSICS:
+            row.update({k: math.nan for k in METRIC_KEYS})  # nothing physical was simulated
+    for row, outcome in zip(physical, outcomes, strict=True):
         if outcome.metrics is None:
             data.warnings.append(f"{outcome.error}; its metrics are left empty")
             row.update({k: math.nan for k in METRIC_KEYS})
         else:
             row.update(outcome.metrics)
-    columns = [*s.HANDSHAKE_COLUMNS, "trial_id", "replays", "csv", *METRIC_KEYS]
+    columns = [*s.HANDSHAKE_COLUMNS, "trial_id", "replays", "csv", "physics", *METRIC_KEYS]
     data.handshakes = pd.DataFrame(rows, columns=columns)
     data.subjects = pd.DataFrame(
         subject_rows,
@@ -220,6 +279,7 @@ def load_sessions(
             "status",
             "pilot",
             "simulated",
+            "physics",
         ],
     )
     return data

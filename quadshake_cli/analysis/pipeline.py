@@ -93,14 +93,18 @@ def figure_tasks(data, out_dir: Path, samples: int = 3) -> list[Callable[[], Pat
     from quadshake_cli.analysis import figures
 
     out_dir = Path(out_dir)
+    handshakes, subjects = data.handshakes, data.subjects
+    if "physics" in handshakes.columns:  # a study run without physics has no metrics to draw
+        handshakes = handshakes[handshakes["physics"] != "none"]
+        subjects = subjects[subjects["subject"].isin(set(handshakes["subject"]))]
+    tasks: list[Callable[[], Path]] = []
     # the slowest first (~0.4 s each), so the workers finish together
-    tasks: list[Callable[[], Path]] = [
-        partial(figures.metric_distributions, data.handshakes, out_dir / "metrics.png")
-    ]
-    if len(data.subjects) >= 3:
+    if not handshakes.empty:
+        tasks.append(partial(figures.metric_distributions, handshakes, out_dir / "metrics.png"))
+    if len(subjects) >= 3:
         path = out_dir / "correlation.png"
-        tasks.append(partial(_correlation_figure, data.handshakes, data.subjects, path))
-    for n, (label, row) in enumerate(sample_handshakes(data.handshakes, samples), start=1):
+        tasks.append(partial(_correlation_figure, handshakes, subjects, path))
+    for n, (label, row) in enumerate(sample_handshakes(handshakes, samples), start=1):
         title = (
             f"{label}: subject {row['subject']} {row['trial_id']}{row['slot']} "
             f"{{{row['amplitude_cm']:g} cm, {row['frequency_hz']:g} Hz, {row['stiffness']:g}}}"

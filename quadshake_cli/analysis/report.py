@@ -17,15 +17,24 @@ from quadshake_cli.analysis.within_subject import within_subject_table
 
 def study_tables(handshakes, subjects) -> list[Table]:
     """Table II, Table III with its within-subject statistics, satisfaction, validation win rate,
-    passive vs active, correlation — in that order."""
+    passive vs active, correlation — in that order.
+
+    The physical tables (III, within-subject, correlation) use only the handshakes that were
+    physically performed: those of a study run without physics (``physics`` "none") have no
+    metrics and count in the choice outcomes only; with no physical handshake at all, those
+    tables are left out."""
+    physical, physical_subjects = handshakes, subjects
+    if "physics" in handshakes.columns:
+        physical = handshakes[handshakes["physics"] != "none"]
+        physical_subjects = subjects[subjects["subject"].isin(set(physical["subject"]))]
+    metric_tables = not physical.empty
     return [
         optimized_parameters(subjects),
-        metrics_by_category(handshakes),
-        within_subject_table(handshakes),
+        *([metrics_by_category(physical), within_subject_table(physical)] if metric_tables else []),
         satisfaction_table(subjects),
         win_rate_table(handshakes),
         passive_table(handshakes),
-        correlation_table(handshakes, subjects),
+        *([correlation_table(physical, physical_subjects)] if metric_tables else []),
     ]
 
 

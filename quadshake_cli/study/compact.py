@@ -17,6 +17,9 @@ mid-write) is moved aside to ``insilico.jsonl.torn-<time>`` before the next appe
 in the file only once it is complete: a rerun of a killed study keeps those and runs the others
 again from their seed, which gives the answers they would have given. analysis.loader reads the
 file beside the subject folders.
+
+Crash tests: QUADSHAKE_CRASH_AT=subject:N kills the process (SIGKILL) right after the N-th subject
+line is written, study-line:N half-way through writing it (see records.CrashPoints).
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from quadshake_cli.study.errors import CorruptRecords, SessionExists, SessionNotFound
+from quadshake_cli.study.records import CrashPoints
 from quadshake_cli.study.subject import validate_subject_id
 
 STUDY_FILE = "insilico.jsonl"
@@ -121,6 +125,7 @@ class StudyFile:
         self.folder = Path(sessions_dir)
         self.path = self.folder / STUDY_FILE
         self.torn: Path | None = None  # where a torn tail was moved, if there was one
+        self.crash = CrashPoints(os.environ.get("QUADSHAKE_CRASH_AT"))
         self._fh = None
 
     def __enter__(self) -> StudyFile:
@@ -167,9 +172,16 @@ class StudyFile:
             "subject": summary["subject"],
             "summary": summary,
         }
-        self._fh.write((json.dumps(line, separators=(",", ":"), default=_jsonable) + "\n").encode())
+        data = (json.dumps(line, separators=(",", ":"), default=_jsonable) + "\n").encode()
+        half = len(data) // 2
+        self._fh.write(data[:half])
+        if self.crash.point == "study-line":  # a kill half-way through a line (crash tests)
+            self._fh.flush()
+            self.crash.reach("study-line")
+        self._fh.write(data[half:])
         self._fh.flush()
         os.fsync(self._fh.fileno())
+        self.crash.reach("subject")
 
 
 def read_study_file(sessions_dir: Path) -> dict[str, dict[str, Any]]:

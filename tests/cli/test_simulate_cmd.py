@@ -1,3 +1,6 @@
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -19,8 +22,13 @@ def test_simulate_leaves_sessions_and_their_report(cli, tmp_path: Path):
     assert (out / "report" / "handshakes.csv").is_file() and (
         out / "report" / "tables.md"
     ).is_file()
-    again = cli("simulate", "--subjects", "1", "--protocol", str(TINY), "--out", str(out))
-    assert again.code == 5 and "choose a new --out" in again.err  # never overwritten
+    other = cli("simulate", "--subjects", "1", "--protocol", str(TINY), "--out", str(out))
+    assert other.code == 5 and "choose a new --out" in other.err  # another study: refused
+    assert "seed 3, not 0" in other.err
+    same = cli("simulate", "--subjects", "2", "--protocol", str(TINY), "--out", str(out),
+               "--workers", "2", "--seed", "3")  # fmt: skip
+    assert same.code == 0, same.err
+    assert "2 of 2 subjects already complete" in same.err  # the same study: kept as it was
 
 
 @pytest.mark.slow
@@ -45,3 +53,74 @@ def test_compare_ranks_two_protocols_with_intervals(cli, tmp_path: Path):
 def test_compare_needs_two_protocols(cli):
     r = cli("simulate", "compare", str(TINY))
     assert r.code == 2 and "at least two protocols" in r.err
+
+
+def simulate_process(out: Path, *args: str, crash: str | None = None, subjects: int = 6):
+    """`quadshake simulate` in a process of its own (a crash point kills it with SIGKILL)."""
+    env = {k: v for k, v in os.environ.items() if k != "QUADSHAKE_CRASH_AT"}
+    if crash:
+        env["QUADSHAKE_CRASH_AT"] = crash
+    argv = [sys.executable, "-m", "quadshake_cli", "simulate", "--subjects", str(subjects),
+            "--protocol", str(TINY), "--out", str(out), "--workers", "1", "--seed", "4", *args]  # fmt: skip
+    return subprocess.run(argv, env=env, capture_output=True, text=True, timeout=600)
+
+
+def choices(summary: dict) -> list:
+    return [(t["trial"], t["answer"], t["handshakes"]) for t in summary["trials"]] + [
+        summary["optimum"]["handshake"],
+        summary["rating"],
+    ]
+
+
+def study_lines(out: Path) -> dict[str, dict]:
+    """The complete subjects of a physics-free study (a torn last line is no subject)."""
+    from quadshake_cli.study.compact import read_study_file
+
+    return read_study_file(out / "sessions")
+
+
+@pytest.mark.parametrize("crash", ["subject:3", "study-line:2"])
+def test_a_killed_physics_free_study_continues_when_rerun(tmp_path: Path, crash: str):
+    whole = simulate_process(tmp_path / "whole", "--physics", "none")
+    assert whole.returncode == 0, whole.stderr
+    killed = simulate_process(tmp_path / "killed", "--physics", "none", crash=crash)
+    assert killed.returncode == -9  # SIGKILL mid-study
+    kept = int(crash.split(":")[1]) - (1 if crash.startswith("study-line") else 0)
+    assert len(study_lines(tmp_path / "killed")) == kept
+    again = simulate_process(tmp_path / "killed", "--physics", "none")
+    assert again.returncode == 0, again.stderr
+    assert f"continuing the study in {tmp_path / 'killed' / 'sessions'}: {kept} of 6" in (
+        again.stderr
+    )
+    expected, got = study_lines(tmp_path / "whole"), study_lines(tmp_path / "killed")
+    assert sorted(got) == [f"sim00{i}" for i in range(1, 7)]
+    assert {s: choices(v) for s, v in got.items()} == {s: choices(v) for s, v in expected.items()}
+    torn = list((tmp_path / "killed" / "sessions").glob("insilico.jsonl.torn-*"))
+    assert len(torn) == (1 if crash.startswith("study-line") else 0)  # set aside, not lost
+    assert "analysed 6 subject(s)" in again.stderr
+
+
+@pytest.mark.slow
+def test_a_killed_pybullet_study_resumes_the_interrupted_subject(tmp_path: Path):
+    whole = simulate_process(tmp_path / "whole", subjects=2)
+    assert whole.returncode == 0, whole.stderr
+    # event:12 of sim001 (its optimum): the process dies mid-subject
+    killed = simulate_process(tmp_path / "killed", crash="event:12", subjects=2)
+    assert killed.returncode == -9
+    sessions = tmp_path / "killed" / "sessions"
+    first = yaml.safe_load((sessions / "sim001" / "session.yaml").read_text())
+    assert first["status"] == "running" and first["answers"]["training"] == 2
+    assert not (sessions / "sim002").exists()
+    again = simulate_process(tmp_path / "killed", subjects=2)
+    assert again.returncode == 0, again.stderr
+    assert "0 of 2 subjects already complete" in again.stderr
+    for sid in ("sim001", "sim002"):
+        got = yaml.safe_load((sessions / sid / "session.yaml").read_text())
+        want = yaml.safe_load((tmp_path / "whole" / "sessions" / sid / "session.yaml").read_text())
+        assert got["status"] == "complete" and choices(got) == choices(want)
+        recorded = [r["csv"] for t in got["trials"] for r in t["recordings"]]
+        assert len(recorded) == len(set(recorded)) == 7  # no handshake missing or twice
+    resumed = yaml.safe_load((sessions / "sim001" / "session.yaml").read_text())["resumes"]
+    assert len(resumed) == 1 and resumed[0]["backend"] == "sim"
+    third = simulate_process(tmp_path / "killed", subjects=2)  # nothing left to do: kept as is
+    assert third.returncode == 0 and "2 of 2 subjects already complete" in third.stderr

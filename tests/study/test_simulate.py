@@ -149,3 +149,54 @@ def test_leaders_cohort_draws_people_who_lead_and_the_default_draws_as_before(tm
     bad.write_text(yaml.safe_dump(data))
     with pytest.raises(CohortError, match="preference.lead_share: found 1.5"):
         load_cohort(bad)
+
+
+def choices_of(summary: dict) -> dict:
+    """What the learner and the subject decided: everything but times and recordings."""
+    timeless = [{k: v for k, v in b.items() if k != "t"} for b in summary["beliefs"]]
+    trials = [{k: v for k, v in t.items() if k != "recordings"} for t in summary["trials"]]
+    optimum = {k: v for k, v in summary["optimum"].items() if k != "t"}
+    return {
+        "candidates": summary["candidates"],
+        "trials": trials,
+        "beliefs": timeless,
+        "optimum": optimum,
+        "rating": summary["rating"],
+        "validation": summary["validation"],
+        "answers": summary["answers"],
+    }
+
+
+@pytest.mark.slow
+def test_both_physics_give_the_same_answers_plans_optimum_and_rating(protocol, tmp_path):
+    from quadshake_cli.study.compact import read_study_file
+    from quadshake_cli.study.simulate import run_study
+
+    cohort = load_cohort("default")
+    physical = make_tasks(protocol, cohort, 2, seed=11, sessions_dir=tmp_path / "pb")
+    free = make_tasks(protocol, cohort, 2, 11, tmp_path / "none", physics="none")
+    assert [dataclasses.replace(t, sessions_dir="", physics="") for t in physical] == [
+        dataclasses.replace(t, sessions_dir="", physics="") for t in free
+    ]  # the same people
+    with_physics = run_study(physical, workers=1)
+    without = run_study(free, workers=1)
+    assert all(o.ok for o in with_physics + without)
+    stored = read_study_file(tmp_path / "none")
+    for a, b in zip(with_physics, without, strict=True):
+        on_disk = yaml.safe_load((tmp_path / "pb" / a.subject / "session.yaml").read_text())
+        assert choices_of(on_disk) == choices_of(a.summary) == choices_of(b.summary)
+        assert choices_of(stored[b.subject]) == choices_of(b.summary)
+        assert len(on_disk["trials"]) == 2 + 1 + 1 and on_disk["rating"] in (
+            "happy",
+            "neutral",
+            "displeased",
+        )
+        # the physics only adds recordings, and the records say which physics made them
+        assert on_disk["backend"] == "sim" and on_disk["metadata"]["physics"] == "pybullet"
+        assert b.summary["backend"] == "instant" and b.summary["metadata"]["physics"] == "none"
+        csvs = [r["csv"] for t in on_disk["trials"] for r in t["recordings"]]
+        assert len(csvs) == 7 and all(
+            len((tmp_path / "pb" / a.subject / c).read_text().splitlines()) > 100 for c in csvs
+        )
+        assert [r["csv"] for t in b.summary["trials"] for r in t["recordings"]] == [None] * 7
+        assert all(r["grasp_s"] > 0 for t in on_disk["trials"] for r in t["recordings"])
