@@ -152,11 +152,14 @@ def session_rows(summary: dict, folder: Path) -> tuple[list[dict], dict, list[di
 
 
 def physics_of(summary: dict) -> str:
-    """ "none" for a session run without physics, else its backend (sim, go1): where the
-    handshakes were physically performed and recorded."""
-    if (summary.get("metadata") or {}).get("physics") == NO_PHYSICS:
-        return NO_PHYSICS
-    return str(summary.get("backend") or "unknown")
+    """What performed the handshakes: ``metadata.physics`` when the session records it ("none"
+    for `simulate --physics none`, "pybullet"), else the backend (sim, go1; a toy study's backend
+    "none" wrote synthetic recordings: "synthetic")."""
+    recorded = (summary.get("metadata") or {}).get("physics")
+    if recorded:
+        return str(recorded)
+    backend = str(summary.get("backend") or "unknown")
+    return "synthetic" if backend == NO_PHYSICS else backend
 
 
 def _study_file_summaries(path: Path, warnings: list[str]) -> list[tuple[str, dict]]:
