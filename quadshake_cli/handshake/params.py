@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 
 class ParameterError(ValueError):
@@ -82,7 +82,13 @@ class Handshake:
         return self
 
     def as_dict(self) -> dict[str, float]:
-        return asdict(self)
+        # the fields by hand: dataclasses.asdict deep-copies, and the runner calls this per event
+        return {
+            "amplitude_cm": self.amplitude_cm,
+            "frequency_hz": self.frequency_hz,
+            "stiffness": self.stiffness,
+            "duration_s": self.duration_s,
+        }
 
     def label(self) -> str:
         if self.is_passive:

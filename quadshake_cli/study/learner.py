@@ -31,14 +31,24 @@ class StudyLearner:
         self.candidates = candidates
         self.seed = seed
         self.candidate_features = features(candidates, ranges)
+        self._last: tuple[tuple, object] | None = None
 
     def belief(self, answers: list[tuple[Handshake, Handshake, str]]):
-        """The belief after these (A, B, answer) triples, answer in A / B / equal."""
+        """The belief after these (A, B, answer) triples, answer in A / B / equal.
+
+        The runner asks for the same belief up to three times in a row (after an answer, to plan
+        the next pair, for the optimum); being a function of the answers and the seed alone, the
+        last one is kept and given again for the same answers."""
         from quadshake_cli.learning import Answer, fit_belief
 
+        key = tuple(answers)
+        if self._last is not None and self._last[0] == key:
+            return self._last[1]
         rng = np.random.default_rng([self.seed, SEED_BELIEF, len(answers)])
         coded = [Answer.from_handshakes(a, b, ANSWER_CODES[x], self.ranges) for a, b, x in answers]
-        return fit_belief(self.settings, coded, rng)
+        belief = fit_belief(self.settings, coded, rng)
+        self._last = (key, belief)
+        return belief
 
     def next_pair(self, belief, asked: set[frozenset], trial: int) -> tuple[int, int]:
         """Indices of the next pair of candidates (never one already asked while others remain)."""
