@@ -141,10 +141,11 @@ def compare(
     scheduler: str = SCHEDULER,
     physics: str = physics_option("none"),
 ) -> None:
-    """Run the same virtual subjects under each protocol and rank the protocols, with intervals."""
-    from quadshake_cli.cli.render import comparison_table
+    """Run the same virtual subjects under each protocol and compare the protocols subject by
+    subject: paired differences with 95 % intervals, who did better, and whether it is resolved."""
+    from quadshake_cli.cli.analyze_cmd import rich_table
+    from quadshake_cli.study import compare as cmp
     from quadshake_cli.study.cohort import load_cohort
-    from quadshake_cli.study.compare import summarize
     from quadshake_cli.study.protocol import load_protocol
     from quadshake_cli.study.simulate import study_figures
 
@@ -153,15 +154,52 @@ def compare(
     env = env_of(ctx)
     loaded = [load_protocol(p) for p in protocols]  # all validated before anything runs
     c = load_cohort(cohort)
-    results = []
+    names = [p.name for p in loaded]
+    results, rows_by = [], {}
     for n, p in enumerate(loaded):
+        name = p.name if names.count(p.name) == 1 else f"{n + 1}-{p.name}"
         folder = out / f"{n + 1}-{p.name}"
         outcomes = run_study(
             env, p, c, subjects, folder, _workers(workers), seed, scheduler, physics, p.name
         )
-        results.append(summarize(p.name, study_figures(outcomes)["subjects"], seed))
-    table, markdown = comparison_table(results)
-    env.out().print(table)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "comparison.md").write_text(markdown)
-    env.message(f"comparison written to {out / 'comparison.md'}")
+        rows_by[name] = study_figures(outcomes)["subjects"]
+        result = cmp.summarize(name, rows_by[name], seed)
+        results.append(result)
+        _write_tables(folder / "report", "protocol", [cmp.protocol_table(result)])
+        _protocol_report(folder)
+    differences = cmp.paired_differences(rows_by, seed)
+    tables = [cmp.marginal_table(results), cmp.paired_table(differences)]
+    console = env.out()
+    for table in tables:
+        console.print(rich_table(table))
+    for note in tables[-1].notes:
+        console.print(f"  {note}", markup=False, highlight=False, soft_wrap=True)
+    written = _write_tables(out, "comparison", tables)
+    figure = cmp.paired_figure(
+        differences, cmp.differences_per_subject(rows_by), out / "comparison.png"
+    )
+    env.message(
+        f"comparison written to {', '.join(str(p) for p in [*written, figure])}; "
+        f"per-protocol reports in {out}/N-PROTOCOL/report"
+    )
+
+
+def _write_tables(folder: Path, stem: str, tables: list) -> list[Path]:
+    """stem.md and stem.tex in folder: the tables with their notes."""
+    from quadshake_cli.analysis.render import to_latex, to_markdown
+    from quadshake_cli.study.records import atomic_write_text
+
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for suffix, render in (("md", to_markdown), ("tex", to_latex)):
+        path = folder / f"{stem}.{suffix}"
+        atomic_write_text(path, "\n".join(render(t) for t in tables))
+        paths.append(path)
+    return paths
+
+
+def _protocol_report(folder: Path) -> None:
+    """The protocol's own study report (analyze's choice tables; physical ones where recorded)."""
+    from quadshake_cli.analysis.pipeline import analyze
+
+    analyze(folder / "sessions", folder / "report", include_pilot=True, workers=1, figures=False)
