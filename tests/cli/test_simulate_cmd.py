@@ -31,23 +31,48 @@ def test_simulate_leaves_sessions_and_their_report(cli, tmp_path: Path):
     assert "2 of 2 subjects already complete" in same.err  # the same study: kept as it was
 
 
-@pytest.mark.slow
-def test_compare_ranks_two_protocols_with_intervals(cli, tmp_path: Path):
+def test_compare_pairs_the_same_subjects_and_writes_tables_figure_and_reports(cli, tmp_path):
     variant = tmp_path / "tiny-infogain.yaml"
     variant.write_text(
         f"base: {TINY}\nname: tiny-infogain\ntraining: {{query: information_gain}}\n"
     )
     out = tmp_path / "cmp"
-    r = cli("simulate", "compare", str(TINY), str(variant), "--subjects", "2", "--out", str(out),
-            "--workers", "2", "--seed", "5")  # fmt: skip
+    r = cli(
+        "simulate",
+        "compare",
+        str(TINY),
+        str(variant),
+        "--subjects",
+        "4",
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+        "--seed",
+        "5",
+    )  # fmt: skip  (physics none: the default)
     assert r.code == 0, r.err
-    table = (out / "comparison.md").read_text().splitlines()
-    assert table[0].startswith("| rank | protocol | subjects | regret")
-    rows = table[2:]
-    assert {row.split(" | ")[1] for row in rows} == {"tiny-test", "tiny-infogain"}
-    assert [row.split(" | ")[0] for row in rows] == ["| 1", "| 2"]
-    assert all("[" in row.split(" | ")[3] for row in rows)  # an interval beside each mean
-    assert (out / "1-tiny-test" / "sessions" / "sim001").is_dir()
+    markdown = (out / "comparison.md").read_text()
+    assert "### Paired differences between protocols on the same virtual subjects" in markdown
+    paired = [line for line in markdown.splitlines() if line.startswith("| tiny-infogain − ")]
+    assert len(paired) == 4  # regret, distance, validation wins, satisfaction
+    assert all(" | 4 | " in line and "[" in line for line in paired)
+    assert "regret = U(x*) − U(optimum)" in markdown and "rank" not in markdown
+    assert r"\label{tab:paired}" in (out / "comparison.tex").read_text()
+    assert (out / "comparison.png").stat().st_size > 10_000
+    for folder in ("1-tiny-test", "2-tiny-infogain"):
+        report = out / folder / "report"
+        assert "validation wins" in (report / "protocol.md").read_text()
+        assert (report / "satisfaction.md").is_file() and not (report / "table3.md").exists()
+    # the same virtual people under both protocols
+    from quadshake_cli.study.compact import read_study_file
+
+    a = read_study_file(out / "1-tiny-test" / "sessions")
+    b = read_study_file(out / "2-tiny-infogain" / "sessions")
+    assert sorted(a) == sorted(b) == ["sim001", "sim002", "sim003", "sim004"]
+    for sid in a:
+        truth = a[sid]["metadata"]["virtual_subject"]
+        assert truth == b[sid]["metadata"]["virtual_subject"] and a[sid]["seed"] == b[sid]["seed"]
 
 
 def test_compare_needs_two_protocols(cli):
