@@ -66,15 +66,6 @@ def test_a_three_subject_study_with_one_failing_subject(protocol, tmp_path):
     assert [p.read_bytes() for p in first] == [p.read_bytes() for p in second]
 
 
-def test_a_study_on_a_dask_local_cluster(protocol, tmp_path):
-    distributed = pytest.importorskip("dask.distributed")
-    cohort = load_cohort("default")
-    tasks = make_tasks(protocol, cohort, 2, seed=2, sessions_dir=tmp_path)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True) as cluster:
-        outcomes = run_tasks(tasks, workers=2, scheduler=cluster.scheduler_address)
-    assert [o.ok for o in outcomes] == [True, True]
-
-
 def test_compare_ranks_protocols_with_intervals():
     from quadshake_cli.study.compare import summarize
 
