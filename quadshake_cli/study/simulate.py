@@ -101,55 +101,90 @@ def make_tasks(
 
 def run_subject(task: SubjectTask) -> dict:
     """Run (or continue) one virtual subject's whole session; return its summary."""
-    from quadshake_cli.study.backends import BackendOptions, robot_factory
     from quadshake_cli.study.protocol import protocol_from_mapping
     from quadshake_cli.study.responders import VirtualSubject
-    from quadshake_cli.study.runner import SessionRunner
 
     protocol = protocol_from_mapping(
         task.protocol, source=f"simulate:{task.subject}", sha256=task.protocol_sha256
     )
     subject = VirtualSubject.from_description(task.seed, task.description, protocol.ranges)
-    backend = PHYSICS_BACKENDS[check_physics(task.physics)]
-    hand = subject.hand if task.physics == "pybullet" else None
-    make_robot = robot_factory(protocol, BackendOptions(backend, hand=hand, seed=task.seed))
-    records = _records(task)
-    runner = SessionRunner(records, make_robot, subject)
-    if task.physics == "pybullet" and _has_events(records):
-        from quadshake_cli.study.session import Session
+    metadata = {
+        "group": task.description["group"],
+        "cohort_index": task.index,
+    }
+    if check_physics(task.physics) == "none":
+        return run_virtual_subject(protocol, subject, task.seed, task.subject, metadata)
+    return _run_pybullet(task, protocol, subject, metadata)
 
+
+def subject_metadata(subject, physics: str, extra: dict | None = None) -> dict:
+    """The session metadata of a virtual subject: marked as such, with its hidden truth."""
+    return {
+        "group": "undisclosed",
+        "age": None,
+        "operator": "simulate",
+        "consent": True,
+        "consent_note": "virtual subject",
+        **(extra or {}),
+        "virtual_subject": subject.describe(),
+        "physics": physics,
+    }
+
+
+def run_virtual_subject(
+    protocol, subject, seed: int, subject_id: str = "sim001", metadata: dict | None = None
+) -> dict:
+    """One virtual subject's whole session without physics, in this process: the session runner
+    on `InstantRobot` with `MemoryRecords`; returns the summary (nothing is written).
+
+    protocol: a study Protocol; subject: a `VirtualSubject`; seed: the session's seed."""
+    from quadshake_cli.study.backends import BackendOptions, robot_factory
+    from quadshake_cli.study.compact import MemoryRecords
+    from quadshake_cli.study.runner import SessionRunner
+
+    backend = PHYSICS_BACKENDS["none"]
+    make_robot = robot_factory(protocol, BackendOptions(backend, seed=seed))
+    runner = SessionRunner(MemoryRecords(Path("."), subject_id), make_robot, subject)
+    runner.start(
+        protocol,
+        seed=seed,
+        backend=backend,
+        metadata=subject_metadata(subject, "none", metadata),
+        simulated=True,
+        pilot=True,
+    )
+    return runner.run().summary()
+
+
+def _run_pybullet(task: SubjectTask, protocol, subject, metadata: dict) -> dict:
+    """The subject on SimRobot, records in its folder; continued from its events if it has some."""
+    from quadshake_cli.study.backends import BackendOptions, robot_factory
+    from quadshake_cli.study.records import SessionRecords
+    from quadshake_cli.study.runner import SessionRunner
+    from quadshake_cli.study.session import Session
+
+    backend = PHYSICS_BACKENDS["pybullet"]
+    options = BackendOptions(backend, hand=subject.hand, seed=task.seed)
+    records = SessionRecords(Path(task.sessions_dir), task.subject)
+    runner = SessionRunner(records, robot_factory(protocol, options), subject)
+    if _has_events(records):
         session = Session.from_events(records.events())
         if session.status == "complete":  # killed after its last event: the summary may lag
             records.write_summary(session.summary())
             return session.summary()
         runner.resume(backend)
         return runner.run().summary()
-    if task.physics == "pybullet" and records.path.exists():
+    if records.path.exists():
         _set_aside(task, "partial")  # a kill before the first event: nothing to continue
-    metadata = {
-        "group": task.description["group"],
-        "age": None,
-        "operator": "simulate",
-        "consent": True,
-        "consent_note": "virtual subject",
-        "virtual_subject": subject.describe(),
-        "cohort_index": task.index,
-        "physics": task.physics,
-    }
     runner.start(
-        protocol, seed=task.seed, backend=backend, metadata=metadata, simulated=True, pilot=True
+        protocol,
+        seed=task.seed,
+        backend=backend,
+        metadata=subject_metadata(subject, "pybullet", metadata),
+        simulated=True,
+        pilot=True,
     )
     return runner.run().summary()
-
-
-def _records(task: SubjectTask):
-    if task.physics == "none":
-        from quadshake_cli.study.compact import MemoryRecords
-
-        return MemoryRecords(Path(task.sessions_dir), task.subject)
-    from quadshake_cli.study.records import SessionRecords
-
-    return SessionRecords(Path(task.sessions_dir), task.subject)
 
 
 def _has_events(records) -> bool:
