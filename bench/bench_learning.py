@@ -1,7 +1,8 @@
 """Benchmark of quadshake_cli.learning: update speed beside an APReL-style reference, posterior
-accuracy against a brute-force posterior, what a wrong β costs, and an in-silico study.
+accuracy against a brute-force posterior, what a wrong β costs, and an in-silico study (whole
+sessions through the study's session runner without physics, one per learner variant).
 
-    .venv/bin/python bench/bench_learning.py            # full (about 3 min on 2 cores)
+    .venv/bin/python bench/bench_learning.py            # full (about 6 min of CPU)
     .venv/bin/python bench/bench_learning.py --quick    # short version
     .venv/bin/python bench/bench_learning.py --markdown out.md   # also write the tables
 
@@ -24,17 +25,15 @@ import numpy as np
 from quadshake_cli.handshake.params import ParameterRanges
 from quadshake_cli.learning import (
     IdealPointBelief,
-    LearnerSettings,
     LinearBelief,
     ReferenceLinearBelief,
     SimulatedUser,
     dense_sphere_posterior_mean,
     features,
-    make_belief,
     optimum,
     pair_diversity,
 )
-from quadshake_cli.learning.simulate import paper_candidates, run_training, validation_win_rate
+from quadshake_cli.learning.simulate import paper_candidates, run_training
 from quadshake_cli.learning.user_model import Answer, AnswerArrays
 
 RANGES = ParameterRanges()
@@ -230,36 +229,84 @@ def bench_wrong_beta(n: int) -> str:
     )
 
 
+def _variant(base, model: str, mode: str, query: str, beta: float):
+    """The paper's protocol with another learner (model, optimum, β) and query selection."""
+    from quadshake_cli.study.protocol import protocol_from_mapping
+
+    mapping = dict(base.mapping)
+    mapping["learner"] = {
+        **mapping.get("learner", {}),
+        "model": model,
+        "optimum": mode,
+        "beta": beta,
+    }
+    mapping["training"] = {**mapping.get("training", {}), "query": query}
+    return protocol_from_mapping(mapping, source=f"bench:{model}/{mode}/{query}/β{beta:g}")
+
+
+def _oracle_wins(user, protocol) -> float:
+    """Expected share of the validation pairs the true optimum would win (the study's pairs)."""
+    from quadshake_cli.handshake.params import Handshake
+    from quadshake_cli.study.candidates import validation_alternatives
+
+    a, f, k = (float(x) for x in user.best_parameters())
+    best = Handshake(a, f, k, protocol.ranges.duration_s)
+    alts = validation_alternatives(best, protocol)
+    params = [[h.amplitude_cm, h.frequency_hz, h.stiffness] for h in (x.handshake for x in alts)]
+    return float(np.mean([user.probability_a([a, f, k], p) for p in params]))
+
+
 def in_silico(n: int) -> str:
+    """Whole virtual sessions through the study's session runner without physics
+    (study.simulate.run_virtual_subject): the protocol's candidates, query selection, optimum,
+    validation pairs and rating, for each learner variant, on the same virtual subjects."""
+    from quadshake_cli.study.protocol import load_protocol
+    from quadshake_cli.study.responders import VirtualSubject
+    from quadshake_cli.study.simulate import run_virtual_subject
+
+    base = load_protocol("chappuis2024")
     rows = []
     variants = (
         ("linear", "candidates"),
         ("ideal_point", "candidates"),
         ("ideal_point", "continuous"),
     )
+    people = []
+    for s in range(n):
+        rng = np.random.default_rng(10_000 + s)
+        user = SimulatedUser.sample(
+            rng, RANGES, beta=SUBJECT_BETA, lapse_rate=SUBJECT_LAPSE, population="paper"
+        )
+        people.append((20_000 + s, user))
     for learner_beta in (1.0, SUBJECT_BETA):
         for query in ("random", "information_gain"):
             for model, mode in variants:
-                settings = LearnerSettings(
-                    model=model, optimum=mode, query=query, beta=learner_beta
-                )
-                regret, dist, win, hit, updates, distinct, passive = [], [], [], [], [], [], []
-                for s in range(n):
-                    rng = np.random.default_rng(10_000 + s)
-                    user = SimulatedUser.sample(
-                        rng, RANGES, beta=SUBJECT_BETA, lapse_rate=SUBJECT_LAPSE, population="paper"
+                protocol = _variant(base, model, mode, query, learner_beta)
+                regret, dist, win, hit, cpu, distinct, passive = [], [], [], [], [], [], []
+                for seed, user in people:
+                    start = time.process_time()
+                    summary = run_virtual_subject(
+                        protocol, VirtualSubject(seed, RANGES, user), seed
                     )
-                    cands = paper_candidates(rng, RANGES)
-                    belief = make_belief(settings, np.random.default_rng(20_000 + s))
-                    run = run_training(user, belief, cands, 10, query, rng)
-                    result = optimum(belief, RANGES, cands, mode=mode)
-                    x = np.array(list(result.parameters.values()))
+                    cpu.append(time.process_time() - start)
+                    h = summary["optimum"]["handshake"]
+                    x = np.array([h["amplitude_cm"], h["frequency_hz"], h["stiffness"]])
                     regret.append(user.regret(x))
                     dist.append(float(np.linalg.norm(features(x, RANGES) - user.ideal_features)))
-                    win.append(validation_win_rate(user, x))
-                    hit.append(int(np.argmax(user.utility(cands))) == result.index)
-                    updates += run.update_cpu_s
-                    d, p = pair_diversity(run.pairs, (cands[:, 0] == 0) & (cands[:, 1] == 0))
+                    v = summary["validation"]
+                    win.append(v["optimized_wins"] / v["pairs"] if v["pairs"] else np.nan)
+                    cands = np.array(
+                        [
+                            [c["amplitude_cm"], c["frequency_hz"], c["stiffness"]]
+                            for c in summary["candidates"]
+                        ]
+                    )
+                    if mode == "candidates":
+                        hit.append(
+                            int(np.argmax(user.utility(cands))) == summary["optimum"]["candidate"]
+                        )
+                    pairs = [t["candidates"] for t in summary["trials"] if t["phase"] == "training"]
+                    d, p = pair_diversity(pairs, (cands[:, 0] == 0) & (cands[:, 1] == 0))
                     distinct.append(d)
                     passive.append(p)
                 rows.append(
@@ -269,35 +316,34 @@ def in_silico(n: int) -> str:
                         f"{model} / {mode}",
                         f"{np.mean(regret):.4f}",
                         f"{np.mean(dist):.3f}",
-                        f"{100 * np.mean(win):.1f} %",
+                        f"{100 * np.nanmean(win):.1f} %",
                         f"{100 * np.mean(hit):.0f} %" if mode == "candidates" else "–",
                         f"{np.mean(distinct):.1f}",
                         f"{100 * np.mean(passive):.0f} %",
-                        f"{ms(updates, 95):.2f}",
+                        f"{1000 * np.mean(cpu):.0f}",
                     ]
                 )
     oracle, random_pick, passive_choice = [], [], []
-    for s in range(n):
+    for s, (_, user) in enumerate(people):
         rng = np.random.default_rng(10_000 + s)
-        user = SimulatedUser.sample(
-            rng, RANGES, beta=SUBJECT_BETA, lapse_rate=SUBJECT_LAPSE, population="paper"
-        )
         cands = paper_candidates(rng, RANGES)
-        oracle.append(validation_win_rate(user, user.best_parameters()))
+        oracle.append(_oracle_wins(user, base))
         random_pick.append(user.regret(cands[rng.integers(len(cands))]))
         passive_choice += [
             user.probability_a(cands[p], cands[a]) for p in (12, 13, 14) for a in range(12)
         ]
     note = (
-        f"\nFor scale: the true optimum wins {100 * np.mean(oracle):.1f} % of the validation pairs; "
-        f"a random candidate has regret {np.mean(random_pick):.4f}; these subjects choose the passive "
-        f"handshake in {100 * np.mean(passive_choice):.0f} % of active-vs-passive pairs "
-        "(the paper's: 58 %).\n"
+        f"\nFor scale: the true optimum would win {100 * np.mean(oracle):.1f} % of the study's "
+        f"validation pairs; a random candidate has regret {np.mean(random_pick):.4f}; these subjects "
+        f"choose the passive handshake in {100 * np.mean(passive_choice):.0f} % of active-vs-passive "
+        "pairs (the paper's: 58 %). Validation win is the share the subjects actually chose in their "
+        "sessions' validation pairs.\n"
     )
     return (
         table(
-            f"In-silico study: {n} virtual subjects (ideal point around the paper's Table II, "
-            f"β = {SUBJECT_BETA:g}, lapse {SUBJECT_LAPSE:g}), 15 candidates, 10 training pairs",
+            f"In-silico study through the session runner (physics none): {n} virtual subjects (ideal "
+            f"point around the paper's Table II, β = {SUBJECT_BETA:g}, lapse {SUBJECT_LAPSE:g}), the "
+            "paper's protocol with each learner",
             [
                 "learner β",
                 "query",
@@ -308,7 +354,7 @@ def in_silico(n: int) -> str:
                 "best candidate",
                 "distinct pairs",
                 "passive shown",
-                "p95 update CPU ms",
+                "CPU ms / subject",
             ],
             rows,
         )

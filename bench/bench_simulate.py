@@ -83,8 +83,7 @@ def main() -> int:
     wall, code = compare_wall(n_cmp)
     print(
         f"\n`simulate compare chappuis2024 ideal-point --subjects {n_cmp} --physics none`: "
-        f"{wall:.1f} s wall, exit {code}"
-        + ("  (target ≤ 60 s on 2 cores)" if n_cmp == 200 else "")
+        f"{wall:.1f} s wall, exit {code}" + ("  (target ≤ 60 s on 2 cores)" if n_cmp == 200 else "")
     )
     return 1 if code else 0
 

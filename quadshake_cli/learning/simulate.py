@@ -1,5 +1,12 @@
-"""Robot-free in-silico training: a SimulatedUser answers the queries a selector picks, a belief
-learns; used by the tests and bench/bench_learning.py (the study runs the real thing)."""
+"""A training loop for testing the learner alone: a SimulatedUser answers the queries a selector
+picks, a belief learns (tests/learning and bench/bench_learning.py time and check the learner with
+it).
+
+It is not a simulated study: no protocol, no validation pairs, no rating, no records. There is one
+definition of a simulated study — `quadshake_cli.study.simulate`, every virtual subject through the
+session runner (`--physics none` or `pybullet`); the validation pairs are the study's
+(`study.candidates.validation_alternatives`), never re-derived here.
+"""
 
 from __future__ import annotations
 
@@ -15,8 +22,6 @@ from quadshake_cli.learning.features import features
 from quadshake_cli.learning.query import select_query
 from quadshake_cli.learning.simulated_user import SimulatedUser
 from quadshake_cli.learning.user_model import Answer
-
-PAPER_PERTURBATIONS = (2.0, 0.5, 40.0)  # cm, Hz, N/m
 
 
 def paper_candidates(
@@ -72,37 +77,3 @@ def run_training(
         run.pairs.append((i, j))
         run.answers.append(Answer(phi[i], phi[j], choice))
     return run
-
-
-def validation_variants(
-    optimum_parameters: np.ndarray,
-    ranges: ParameterRanges = ParameterRanges(),
-    perturbations: Sequence[float] = PAPER_PERTURBATIONS,
-) -> np.ndarray:
-    """The 6 validation handshakes (6, 3): one parameter at a time −/+ its perturbation, clipped to
-    the protocol's range (amplitude and frequency of a passive optimum to [0, max])."""
-    base = np.asarray(optimum_parameters, dtype=float)
-    passive = base[0] == 0.0 and base[1] == 0.0
-    bounds = [
-        (0.0 if passive else ranges.amplitude_cm.low, ranges.amplitude_cm.high),
-        (0.0 if passive else ranges.frequency_hz.low, ranges.frequency_hz.high),
-        (ranges.stiffness.low, ranges.stiffness.high),
-    ]
-    variants = []
-    for k, delta in enumerate(perturbations):
-        for sign in (-1.0, 1.0):
-            v = base.copy()
-            v[k] = np.clip(v[k] + sign * delta, *bounds[k])
-            variants.append(v)
-    return np.array(variants)
-
-
-def validation_win_rate(
-    user: SimulatedUser,
-    optimum_parameters: np.ndarray,
-    perturbations: Sequence[float] = PAPER_PERTURBATIONS,
-) -> float:
-    """Expected share of the 6 validation pairs in which the user prefers the optimum (noise and
-    lapses included; a variant equal to the optimum after clipping counts as ½)."""
-    variants = validation_variants(optimum_parameters, user.ranges, perturbations)
-    return float(np.mean([user.probability_a(optimum_parameters, v) for v in variants]))
