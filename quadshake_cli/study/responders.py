@@ -207,3 +207,113 @@ class VirtualSubject:
 
 def _params(h: Handshake) -> np.ndarray:
     return np.array([h.amplitude_cm, h.frequency_hz, h.stiffness])
+
+
+class FeltInteraction:
+    """What a virtual person felt in each handshake: the last Recording per Handshake.
+
+    `wrap(make_robot)` gives a robot factory whose Robot keeps, after every perform(), the
+    recording it returned (the session runner never knows: it still drives a Robot).
+    """
+
+    def __init__(self) -> None:
+        self.recordings: dict[Handshake, object] = {}
+
+    def wrap(self, make_robot):
+        def make():
+            return _FeltRobot(make_robot(), self)
+
+        return make
+
+
+class _FeltRobot:
+    """A Robot that passes everything through and remembers each handshake's recording."""
+
+    def __init__(self, robot, felt: FeltInteraction) -> None:
+        self.robot, self.felt = robot, felt
+
+    def prepare(self) -> None:
+        self.robot.prepare()
+
+    def perform(self, handshake: Handshake, on_state=None):
+        recording = self.robot.perform(handshake, on_state=on_state)
+        self.felt.recordings[handshake] = recording
+        return recording
+
+    def relax(self) -> None:
+        self.robot.relax()
+
+    def stop(self) -> None:
+        self.robot.stop()
+
+    def close(self) -> None:
+        self.robot.close()
+
+    def __enter__(self):
+        self.robot.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.robot.__exit__(*exc)
+
+
+class FeltVirtualSubject(VirtualSubject):
+    """OPTIONAL, HYPOTHETICAL: a virtual person whose choices also weigh what they felt.
+
+    Not part of the paper and not calibrated against people: a modelling choice for researchers
+    who want the physics to matter to choices. Utility of a handshake with recording r:
+
+        U_felt = U(x) − torque_weight · mean|τ|(r) − sync_weight · rms(z − z_hand)(r)
+
+    U(x): the choice model (learning.SimulatedUser); mean|τ|: mean absolute FR joint torque while
+    shaking, N·m (torque_weight in utility per N·m); rms(z − z_hand): how far the paw and the
+    person's hand moved apart along the shake axis, m (sync_weight per m) — a cheap stand-in for
+    DTW. Choices follow the same softmax with β and lapses. A pair needs both recordings
+    (``--physics pybullet``): an empty one (``--physics none``) is refused. The rating stays the
+    choice model's (its reference handshakes are never performed, so nothing was felt of them).
+    """
+
+    def __init__(
+        self,
+        seed: int,
+        ranges: ParameterRanges,
+        felt: FeltInteraction,
+        torque_weight: float = 0.0,
+        sync_weight: float = 0.0,
+        user=None,
+        hand=None,
+    ) -> None:
+        super().__init__(seed, ranges, user=user, hand=hand)
+        if torque_weight < 0 or sync_weight < 0:
+            raise ValueError("torque_weight and sync_weight are ≥ 0 (a cost, not a reward)")
+        self.felt = felt
+        self.torque_weight = float(torque_weight)
+        self.sync_weight = float(sync_weight)
+
+    def felt_cost(self, handshake: Handshake) -> float:
+        """torque_weight · mean|τ| + sync_weight · rms(z − z_hand) of the handshake's recording."""
+        recording = self.felt.recordings.get(handshake)
+        if recording is None or len(recording) == 0:
+            raise ValueError(
+                f"no recording of {handshake.label()} to feel: the felt-interaction subject "
+                "needs the physics (--physics pybullet)"
+            )
+        shaking = recording.window("shaking")
+        if not shaking.any():
+            shaking = np.ones(len(recording), dtype=bool)
+        torque = float(np.mean(np.abs(recording.tau[shaking])))
+        gap = recording.z[shaking] - np.nan_to_num(recording.hand_z[shaking])
+        return self.torque_weight * torque + self.sync_weight * float(np.sqrt(np.mean(gap**2)))
+
+    def respond(self, question: Question) -> str:
+        if question.kind != "pair":
+            return super().respond(question)
+        a, b = question.handshakes["A"], question.handshakes["B"]
+        du = float(self.user.utility(_params(a)) - self.felt_cost(a)) - float(
+            self.user.utility(_params(b)) - self.felt_cost(b)
+        )
+        from quadshake_cli.learning.user_model import sigmoid
+
+        p = (1.0 - self.user.lapse_rate) * float(sigmoid(self.user.beta * du))
+        p += 0.5 * self.user.lapse_rate
+        return "a" if self._rng(question).random() < p else "b"
