@@ -117,36 +117,3 @@ def session_tables(summary: dict) -> list:
             f"({summary['optimum'].get('model')}, {summary['optimum'].get('mode')})"
         )
     return out
-
-
-def comparison_table(results) -> tuple[Table, str]:
-    """Protocols ranked by mean regret (lower is better), as a Rich table and Markdown."""
-    ranked = sorted(results, key=lambda r: r.regret.mean)
-    headers = [
-        "rank",
-        "protocol",
-        "subjects",
-        "regret",
-        "distance to ideal",
-        "validation wins",
-        "happy",
-        "neutral",
-        "displeased",
-    ]
-    table = Table(title="Protocols compared (mean [95 % bootstrap interval])")
-    for h in headers:
-        table.add_column(h)
-    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
-    for rank, r in enumerate(ranked, 1):
-        row = [
-            str(rank),
-            r.name,
-            str(r.subjects),
-            r.regret.text(4),
-            r.distance.text(3),
-            r.win_rate.text(1, percent=True),
-        ]
-        row += [r.satisfaction[k].text(0, percent=True) for k in ("happy", "neutral", "displeased")]
-        table.add_row(*row)
-        lines.append("| " + " | ".join(row) + " |")
-    return table, "\n".join(lines) + "\n"

@@ -33,20 +33,12 @@ from pathlib import Path
 from typing import Any
 
 from quadshake_cli.study.errors import CorruptRecords, SessionExists, SessionNotFound
-from quadshake_cli.study.records import CrashPoints
+from quadshake_cli.study.records import CrashPoints, _jsonable
 from quadshake_cli.study.subject import validate_subject_id
 
 STUDY_FILE = "insilico.jsonl"
 FORMAT = "quadshake-insilico"
 VERSION = 1
-
-
-def _jsonable(value: Any) -> Any:
-    if hasattr(value, "tolist"):
-        return value.tolist()
-    if isinstance(value, Path):
-        return str(value)
-    raise TypeError(f"cannot record {type(value).__name__} in an event")
 
 
 def plain(value: Any) -> Any:

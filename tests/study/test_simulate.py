@@ -66,7 +66,7 @@ def test_a_three_subject_study_with_one_failing_subject(protocol, tmp_path):
     assert [p.read_bytes() for p in first] == [p.read_bytes() for p in second]
 
 
-def test_compare_ranks_protocols_with_intervals():
+def test_each_protocol_on_its_own_has_means_with_intervals():
     from quadshake_cli.study.compare import summarize
 
     good = [
@@ -93,11 +93,11 @@ def test_compare_ranks_protocols_with_intervals():
     assert g.regret.mean == pytest.approx(0.095) and g.regret.low <= 0.095 <= g.regret.high
     assert g.regret.high < b.regret.low  # separated intervals
     assert g.win_rate.mean == pytest.approx(5 / 6) and b.satisfaction["neutral"].mean == 1.0
-    from quadshake_cli.cli.render import comparison_table
+    from quadshake_cli.study.compare import marginal_table
 
-    _, markdown = comparison_table([b, g])
-    lines = markdown.splitlines()
-    assert lines[2].startswith("| 1 | good") and lines[3].startswith("| 2 | bad")
+    table = marginal_table([b, g])  # in the order given: no rank from marginal intervals
+    assert [row[0] for row in table.rows] == ["bad", "good"]
+    assert table.rows[1][2] == g.regret.text(4) and "[" in table.rows[1][2]
 
 
 def test_cohort_errors_name_the_key(tmp_path):
