@@ -39,8 +39,12 @@ def per_subject(protocol, cohort, physics: str, subjects: int) -> tuple[float, f
     return wall, cpu, sum(o.ok for o in outcomes)
 
 
-def compare_wall(subjects: int) -> tuple[float, int]:
-    """Wall time and exit status of the comparison command in its own process."""
+def compare_wall(subjects: int) -> tuple[float, float, int]:
+    """Wall time, CPU time (the command and its worker processes) and exit status of the
+    comparison command in its own process."""
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     with tempfile.TemporaryDirectory() as tmp:
         argv = [sys.executable, "-m", "quadshake_cli", "simulate", "compare", "chappuis2024",
                 "ideal-point", "--subjects", str(subjects), "--physics", "none",
@@ -48,9 +52,11 @@ def compare_wall(subjects: int) -> tuple[float, int]:
         start = time.perf_counter()
         done = subprocess.run(argv, capture_output=True, text=True, cwd=tmp)
         wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if done.returncode:
         print(done.stderr[-2000:], file=sys.stderr)
-    return wall, done.returncode
+    return wall, cpu, done.returncode
 
 
 def main() -> int:
@@ -80,10 +86,14 @@ def main() -> int:
         f"none is {(pb[2] / pb[0]) / (none[2] / none[0]):.0f}× faster per subject than pybullet "
         f"(CPU: {(pb[3] / pb[0]) / (none[3] / none[0]):.0f}×)"
     )
-    wall, code = compare_wall(n_cmp)
+    load = os.getloadavg()[0]
+    wall, cpu, code = compare_wall(n_cmp)
+    cores = os.cpu_count() or 1
     print(
         f"\n`simulate compare chappuis2024 ideal-point --subjects {n_cmp} --physics none`: "
-        f"{wall:.1f} s wall, exit {code}" + ("  (target ≤ 60 s on 2 cores)" if n_cmp == 200 else "")
+        f"{wall:.1f} s wall, {cpu:.1f} s CPU (≈ {cpu / cores:.1f} s on {cores} free cores), "
+        f"exit {code}; load average {load:.1f} before it"
+        + ("  (target ≤ 60 s on 2 cores)" if n_cmp == 200 else "")
     )
     return 1 if code else 0
 
