@@ -63,7 +63,10 @@ def run_study(
 
     from quadshake_cli.study import simulate as study
 
-    study.check_physics(physics)
+    if physics not in study.PHYSICS_BACKENDS:
+        raise typer.BadParameter(
+            f"{physics!r} is not one of none, pybullet", param_hint="'--physics'"
+        )
     sessions = out / "sessions"
     manifest = study.study_manifest(protocol, cohort, seed, physics)
     continuing = study.claim_folder(sessions, manifest)

@@ -33,6 +33,7 @@ SEED_SUBJECT = 0x5C0
 #: --physics → the session backend recorded with the subject
 PHYSICS_BACKENDS = {"none": "instant", "pybullet": "sim"}
 MANIFEST_FILE = "study.json"
+CONNECT_TIMEOUT_S = 20.0  # how long to try to reach a Dask scheduler
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,7 @@ def make_tasks(
                 protocol=protocol.mapping,
                 protocol_sha256=protocol.sha256,
                 description=cohort.draw(rng, protocol.ranges),
-                sessions_dir=str(sessions_dir),
+                sessions_dir=str(Path(sessions_dir).absolute()),  # workers may run elsewhere
                 physics=physics,
             )
         )
@@ -390,7 +391,14 @@ def _dask(tasks: list[SubjectTask], scheduler: str, run) -> Iterable[SubjectOutc
         raise BackendUnavailable(
             "--scheduler needs dask.distributed: pip install 'quadshake[cluster]'"
         ) from None
-    with Client(scheduler) as client:
+    try:
+        client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S}s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise BackendUnavailable(
+            f"cannot reach the Dask scheduler at {scheduler} ({type(exc).__name__}); start one "
+            "(`dask scheduler`, then `dask worker ADDRESS`) or leave out --scheduler"
+        ) from None
+    with client:
         futures = client.map(run_with_retry, tasks, run=run, pure=False)
         for future in as_completed(futures):
             yield future.result()

@@ -149,3 +149,27 @@ def test_a_killed_pybullet_study_resumes_the_interrupted_subject(tmp_path: Path)
     assert len(resumed) == 1 and resumed[0]["backend"] == "sim"
     third = simulate_process(tmp_path / "killed", subjects=2)  # nothing left to do: kept as is
     assert third.returncode == 0 and "2 of 2 subjects already complete" in third.stderr
+
+
+def test_an_unknown_physics_is_a_usage_error_in_one_line(cli, tmp_path: Path):
+    r = cli("simulate", "--physics", "bullet", "--out", str(tmp_path / "x"))
+    assert r.code == 2 and "'bullet' is not one of none, pybullet" in r.err
+    assert len(r.err.strip().splitlines()) == 1 and "Traceback" not in r.err
+    assert not (tmp_path / "x").exists()  # nothing written
+
+
+def test_an_unreachable_scheduler_is_refused_in_one_line(cli, tmp_path: Path, monkeypatch):
+    pytest.importorskip("dask.distributed", reason="the cluster extra is not installed")
+    import socket
+
+    from quadshake_cli.study import simulate
+
+    monkeypatch.setattr(simulate, "CONNECT_TIMEOUT_S", 2.0)
+    with socket.socket() as s:  # a port on 127.0.0.1 nothing listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    r = cli("simulate", "--physics", "none", "--subjects", "2", "--protocol", str(TINY),
+            "--out", str(tmp_path / "x"), "--scheduler", f"tcp://127.0.0.1:{port}")  # fmt: skip
+    assert r.code == 4, r.err
+    assert f"cannot reach the Dask scheduler at tcp://127.0.0.1:{port}" in r.err
+    assert "Traceback" not in r.err

@@ -153,3 +153,22 @@ def test_a_pybullet_study_on_the_cluster_gives_the_local_answers(cluster, tmp_pa
         assert on_disk["status"] == "complete" and on_disk["backend"] == "sim"
         assert _choices(on_disk) == _choices(b.summary)
         assert len(list((tmp_path / "remote" / a.subject / "handshakes").glob("*.csv"))) == 7
+
+
+def test_the_simulate_command_runs_on_the_cluster(cluster, tmp_path):
+    import io
+
+    from quadshake_cli.cli.environment import Environment
+    from quadshake_cli.cli.main import run
+
+    err = io.StringIO()
+    env = Environment(
+        stdout=io.StringIO(), stderr=err, stdin=io.StringIO(), width=100, no_color=True
+    )
+    out = tmp_path / "study"
+    code = run(["simulate", "--physics", "none", "--subjects", "3", "--protocol", str(TINY),
+                "--out", str(out), "--scheduler", cluster, "--seed", "8"], env)  # fmt: skip
+    assert code == 0, err.getvalue()
+    assert "3 of 3 subjects complete" in err.getvalue()
+    assert sorted(read_study_file(out / "sessions")) == ["sim001", "sim002", "sim003"]
+    assert (out / "report" / "satisfaction.md").is_file()
