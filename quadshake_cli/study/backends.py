@@ -9,12 +9,12 @@ from pathlib import Path
 from quadshake_cli.hal.robot import BackendUnavailable, Robot
 from quadshake_cli.study.protocol import Protocol
 
-BACKENDS = ("sim", "go1", "instant")
+BACKENDS = ("sim", "go1")
 
 
 @dataclass(frozen=True)
 class BackendOptions:
-    """backend: "sim", "go1" or "instant" (no physics: hal.instant); gui: PyBullet viewer (sim); robot_ip/robot_port: the Go1's
+    """backend: "sim" or "go1"; gui: PyBullet viewer (sim); robot_ip/robot_port: the Go1's
     address, required for go1 — there is no default; local_port: our UDP port (0 = any);
     hand: the virtual person's HandParams on the simulator (None = no hand: grasps time out);
     bench_config: a lab's YAML with `limits:` / `network:` overrides for the Go1, which may also
@@ -57,10 +57,6 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
         )
 
     def make() -> Robot:
-        if options.backend == "instant":
-            from quadshake_cli.hal.instant import InstantRobot
-
-            return InstantRobot()
         if options.backend == "sim":
             import numpy as np
 

@@ -139,13 +139,13 @@ def run_virtual_subject(
     on `InstantRobot` with `MemoryRecords`; returns the summary (nothing is written).
 
     protocol: a study Protocol; subject: a `VirtualSubject`; seed: the session's seed."""
-    from quadshake_cli.study.backends import BackendOptions, robot_factory
+    from quadshake_cli.hal.instant import InstantRobot
     from quadshake_cli.study.compact import MemoryRecords
     from quadshake_cli.study.runner import SessionRunner
 
+    # InstantRobot is no backend of `session start` (a real subject must feel the handshake)
     backend = PHYSICS_BACKENDS["none"]
-    make_robot = robot_factory(protocol, BackendOptions(backend, seed=seed))
-    runner = SessionRunner(MemoryRecords(Path("."), subject_id), make_robot, subject)
+    runner = SessionRunner(MemoryRecords(Path("."), subject_id), InstantRobot, subject)
     runner.start(
         protocol,
         seed=seed,
