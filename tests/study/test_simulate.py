@@ -191,3 +191,36 @@ def test_both_physics_give_the_same_answers_plans_optimum_and_rating(protocol, t
         )
         assert [r["csv"] for t in b.summary["trials"] for r in t["recordings"]] == [None] * 7
         assert all(r["grasp_s"] > 0 for t in on_disk["trials"] for r in t["recordings"])
+
+
+def test_a_sessions_folder_belongs_to_one_study(protocol, tmp_path):
+    from quadshake_cli.study.errors import SessionExists
+    from quadshake_cli.study.simulate import claim_folder, study_manifest
+
+    cohort = load_cohort("default")
+    manifest = study_manifest(protocol, cohort, 3, "none")
+    assert claim_folder(tmp_path / "a", manifest) is False  # new: made this study's
+    assert claim_folder(tmp_path / "a", manifest) is True  # the same study: continue it
+    for key, value in (("physics", "pybullet"), ("seed", 4)):
+        with pytest.raises(SessionExists, match=f"holds a study with {key}"):
+            claim_folder(tmp_path / "a", {**manifest, key: value})
+    leaders = study_manifest(protocol, load_cohort("leaders"), 3, "none")
+    with pytest.raises(SessionExists, match="holds a study with cohort"):
+        claim_folder(tmp_path / "a", leaders)
+    (tmp_path / "old" / "sim001").mkdir(parents=True)  # records of no known study
+    with pytest.raises(SessionExists, match="of no known study"):
+        claim_folder(tmp_path / "old", manifest)
+    assert not (tmp_path / "old" / "study.json").exists()
+
+
+@pytest.mark.slow
+def test_a_subject_killed_before_its_first_event_starts_again_and_is_kept_aside(protocol, tmp_path):
+    from quadshake_cli.study.simulate import run_study
+
+    tasks = make_tasks(protocol, load_cohort("default"), 1, seed=6, sessions_dir=tmp_path)
+    (tmp_path / "sim001" / "handshakes").mkdir(parents=True)  # kill -9 after mkdir
+    outcomes = run_study(tasks, workers=1)
+    assert outcomes[0].ok and outcomes[0].attempts == 1
+    assert (tmp_path / "sim001.partial-1" / "handshakes").is_dir()  # set aside, not deleted
+    s = yaml.safe_load((tmp_path / "sim001" / "session.yaml").read_text())
+    assert s["status"] == "complete" and s["resumes"] == []
