@@ -29,22 +29,38 @@ def study_tables(
 ) -> list[Table]:
     """Table II, Table III (with the exclusions applied), the exclusions, with its within-subject
     statistics and mixed models, both torque definitions, satisfaction, validation win rate, the
-    per-subject tests, passive vs active, correlation — in that order."""
+    per-subject tests, passive vs active, correlation — in that order.
+
+    The physical tables (III, exclusions, within-subject, mixed models, torque, correlation) use
+    only the handshakes that were physically performed: those of a study run without physics
+    (``physics`` "none") have no metrics and count in the choice outcomes only; with no physical
+    handshake at all, those tables are left out."""
+    physical, physical_subjects = handshakes, subjects
+    if "physics" in handshakes.columns:
+        physical = handshakes[handshakes["physics"] != "none"]
+        physical_subjects = subjects[subjects["subject"].isin(set(physical["subject"]))]
     rules = list(exclusions or [])
-    excluded = find_exclusions(handshakes, rules)
-    kept = apply_exclusions(handshakes, excluded)
+    excluded = find_exclusions(physical, rules)
+    kept = apply_exclusions(physical, excluded)
+    metric_tables = (
+        [
+            metrics_by_category(kept),
+            exclusions_table(excluded, rules),
+            within_subject_table(kept, subjects=physical_subjects),
+            mixed_model_table(kept),
+            torque_table(kept),
+        ]
+        if not physical.empty
+        else []
+    )
     return [
         optimized_parameters(subjects),
-        metrics_by_category(kept),
-        exclusions_table(excluded, rules),
-        within_subject_table(kept, subjects=subjects),
-        mixed_model_table(kept),
-        torque_table(kept),
+        *metric_tables,
         satisfaction_table(subjects),
         win_rate_table(handshakes),
         per_subject_table(handshakes, subjects),
         passive_table(handshakes),
-        correlation_table(kept, subjects),
+        *([correlation_table(kept, physical_subjects)] if not physical.empty else []),
     ]
 
 

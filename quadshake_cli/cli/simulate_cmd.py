@@ -29,6 +29,16 @@ def _workers(workers: int | None) -> int:
     return max(1, workers if workers is not None else (os.cpu_count() or 1))
 
 
+def physics_option(default: str):
+    return typer.Option(
+        default,
+        "--physics",
+        help="none: the choice model only, through the same session runner on a robot that "
+        "performs each handshake without simulating it (seconds per study; no physical metrics); "
+        "pybullet: every handshake simulated and recorded (metrics; ~25 s per subject).",
+    )
+
+
 def run_study(
     env: Environment,
     protocol,
@@ -38,9 +48,11 @@ def run_study(
     workers: int,
     seed: int,
     scheduler: str | None,
+    physics: str,
     label: str = "",
 ):
-    """Run `subjects` virtual subjects into out/sessions with a progress bar; return outcomes."""
+    """Run `subjects` virtual subjects into out/sessions with a progress bar; return outcomes.
+    A rerun with the same arguments continues the study (complete subjects are kept)."""
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -49,18 +61,21 @@ def run_study(
         TimeRemainingColumn,
     )
 
-    from quadshake_cli.study.simulate import make_tasks, run_tasks
+    from quadshake_cli.study import simulate as study
 
-    sessions = out / "sessions"
-    sessions.mkdir(parents=True, exist_ok=True)
-    existing = [p.name for p in sessions.iterdir()]
-    if existing:
-        from quadshake_cli.study.errors import SessionExists
-
-        raise SessionExists(
-            f"{sessions} already holds sessions ({existing[0]}, …); choose a new --out"
+    if physics not in study.PHYSICS_BACKENDS:
+        raise typer.BadParameter(
+            f"{physics!r} is not one of none, pybullet", param_hint="'--physics'"
         )
-    tasks = make_tasks(protocol, cohort, subjects, seed, sessions)
+    sessions = out / "sessions"
+    manifest = study.study_manifest(protocol, cohort, seed, physics)
+    continuing = study.claim_folder(sessions, manifest)
+    tasks = study.make_tasks(protocol, cohort, subjects, seed, sessions, physics)
+    if continuing:
+        kept = len(study.finished_subjects(tasks))
+        env.message(
+            f"continuing the study in {sessions}: {kept} of {len(tasks)} subjects already complete"
+        )
     columns = (
         TextColumn("{task.description}"),
         BarColumn(),
@@ -76,7 +91,7 @@ def run_study(
             if not outcome.ok:
                 env.message(f"subject {outcome.subject} failed twice: {outcome.error}")
 
-        outcomes = run_tasks(tasks, workers, scheduler, on_done=done)
+        outcomes = study.run_study(tasks, workers, scheduler, on_done=done)
     return outcomes
 
 
@@ -92,8 +107,10 @@ def simulate(
     workers: int = WORKERS,
     seed: int = SEED,
     scheduler: str = SCHEDULER,
+    physics: str = physics_option("pybullet"),
 ) -> None:
-    """Run a whole simulated study through the session runner, then analyse it."""
+    """Run a whole simulated study through the session runner, then analyse it. Rerun the same
+    command after a kill to continue it."""
     if ctx.invoked_subcommand is not None:
         return
     from quadshake_cli.cli.analyze_cmd import analyze_folder
@@ -102,7 +119,7 @@ def simulate(
 
     env = env_of(ctx)
     p, c = load_protocol(protocol), load_cohort(cohort)
-    outcomes = run_study(env, p, c, subjects, out, _workers(workers), seed, scheduler)
+    outcomes = run_study(env, p, c, subjects, out, _workers(workers), seed, scheduler, physics)
     ok = sum(o.ok for o in outcomes)
     env.message(f"{ok} of {len(outcomes)} subjects complete; records in {out / 'sessions'}")
     analyze_folder(
@@ -125,11 +142,13 @@ def compare(
     workers: int = WORKERS,
     seed: int = SEED,
     scheduler: str = SCHEDULER,
+    physics: str = physics_option("none"),
 ) -> None:
-    """Run the same virtual subjects under each protocol and rank the protocols, with intervals."""
-    from quadshake_cli.cli.render import comparison_table
+    """Run the same virtual subjects under each protocol and compare the protocols subject by
+    subject: paired differences with 95 % intervals, who did better, and whether it is resolved."""
+    from quadshake_cli.cli.analyze_cmd import rich_table
+    from quadshake_cli.study import compare as cmp
     from quadshake_cli.study.cohort import load_cohort
-    from quadshake_cli.study.compare import summarize
     from quadshake_cli.study.protocol import load_protocol
     from quadshake_cli.study.simulate import study_figures
 
@@ -138,15 +157,52 @@ def compare(
     env = env_of(ctx)
     loaded = [load_protocol(p) for p in protocols]  # all validated before anything runs
     c = load_cohort(cohort)
-    results = []
+    names = [p.name for p in loaded]
+    results, rows_by = [], {}
     for n, p in enumerate(loaded):
+        name = p.name if names.count(p.name) == 1 else f"{n + 1}-{p.name}"
         folder = out / f"{n + 1}-{p.name}"
         outcomes = run_study(
-            env, p, c, subjects, folder, _workers(workers), seed, scheduler, label=f"{p.name}"
+            env, p, c, subjects, folder, _workers(workers), seed, scheduler, physics, p.name
         )
-        results.append(summarize(p.name, study_figures(outcomes)["subjects"], seed))
-    table, markdown = comparison_table(results)
-    env.out().print(table)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "comparison.md").write_text(markdown)
-    env.message(f"comparison written to {out / 'comparison.md'}")
+        rows_by[name] = study_figures(outcomes)["subjects"]
+        result = cmp.summarize(name, rows_by[name], seed)
+        results.append(result)
+        _write_tables(folder / "report", "protocol", [cmp.protocol_table(result)])
+        _protocol_report(folder)
+    differences = cmp.paired_differences(rows_by, seed)
+    tables = [cmp.marginal_table(results), cmp.paired_table(differences)]
+    console = env.out()
+    for table in tables:
+        console.print(rich_table(table))
+    for note in tables[-1].notes:
+        console.print(f"  {note}", markup=False, highlight=False, soft_wrap=True)
+    written = _write_tables(out, "comparison", tables)
+    figure = cmp.paired_figure(
+        differences, cmp.differences_per_subject(rows_by), out / "comparison.png"
+    )
+    env.message(
+        f"comparison written to {', '.join(str(p) for p in [*written, figure])}; "
+        f"per-protocol reports in {out}/N-PROTOCOL/report"
+    )
+
+
+def _write_tables(folder: Path, stem: str, tables: list) -> list[Path]:
+    """stem.md and stem.tex in folder: the tables with their notes."""
+    from quadshake_cli.analysis.render import to_latex, to_markdown
+    from quadshake_cli.study.records import atomic_write_text
+
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for suffix, render in (("md", to_markdown), ("tex", to_latex)):
+        path = folder / f"{stem}.{suffix}"
+        atomic_write_text(path, "\n".join(render(t) for t in tables))
+        paths.append(path)
+    return paths
+
+
+def _protocol_report(folder: Path) -> None:
+    """The protocol's own study report (analyze's choice tables; physical ones where recorded)."""
+    from quadshake_cli.analysis.pipeline import analyze
+
+    analyze(folder / "sessions", folder / "report", include_pilot=True, workers=1, figures=False)

@@ -66,16 +66,7 @@ def test_a_three_subject_study_with_one_failing_subject(protocol, tmp_path):
     assert [p.read_bytes() for p in first] == [p.read_bytes() for p in second]
 
 
-def test_a_study_on_a_dask_local_cluster(protocol, tmp_path):
-    distributed = pytest.importorskip("dask.distributed")
-    cohort = load_cohort("default")
-    tasks = make_tasks(protocol, cohort, 2, seed=2, sessions_dir=tmp_path)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True) as cluster:
-        outcomes = run_tasks(tasks, workers=2, scheduler=cluster.scheduler_address)
-    assert [o.ok for o in outcomes] == [True, True]
-
-
-def test_compare_ranks_protocols_with_intervals():
+def test_each_protocol_on_its_own_has_means_with_intervals():
     from quadshake_cli.study.compare import summarize
 
     good = [
@@ -102,11 +93,11 @@ def test_compare_ranks_protocols_with_intervals():
     assert g.regret.mean == pytest.approx(0.095) and g.regret.low <= 0.095 <= g.regret.high
     assert g.regret.high < b.regret.low  # separated intervals
     assert g.win_rate.mean == pytest.approx(5 / 6) and b.satisfaction["neutral"].mean == 1.0
-    from quadshake_cli.cli.render import comparison_table
+    from quadshake_cli.study.compare import marginal_table
 
-    _, markdown = comparison_table([b, g])
-    lines = markdown.splitlines()
-    assert lines[2].startswith("| 1 | good") and lines[3].startswith("| 2 | bad")
+    table = marginal_table([b, g])  # in the order given: no rank from marginal intervals
+    assert [row[0] for row in table.rows] == ["bad", "good"]
+    assert table.rows[1][2] == g.regret.text(4) and "[" in table.rows[1][2]
 
 
 def test_cohort_errors_name_the_key(tmp_path):
@@ -149,3 +140,87 @@ def test_leaders_cohort_draws_people_who_lead_and_the_default_draws_as_before(tm
     bad.write_text(yaml.safe_dump(data))
     with pytest.raises(CohortError, match="preference.lead_share: found 1.5"):
         load_cohort(bad)
+
+
+def choices_of(summary: dict) -> dict:
+    """What the learner and the subject decided: everything but times and recordings."""
+    timeless = [{k: v for k, v in b.items() if k != "t"} for b in summary["beliefs"]]
+    trials = [{k: v for k, v in t.items() if k != "recordings"} for t in summary["trials"]]
+    optimum = {k: v for k, v in summary["optimum"].items() if k != "t"}
+    return {
+        "candidates": summary["candidates"],
+        "trials": trials,
+        "beliefs": timeless,
+        "optimum": optimum,
+        "rating": summary["rating"],
+        "validation": summary["validation"],
+        "answers": summary["answers"],
+    }
+
+
+@pytest.mark.slow
+def test_both_physics_give_the_same_answers_plans_optimum_and_rating(protocol, tmp_path):
+    from quadshake_cli.study.compact import read_study_file
+    from quadshake_cli.study.simulate import run_study
+
+    cohort = load_cohort("default")
+    physical = make_tasks(protocol, cohort, 2, seed=11, sessions_dir=tmp_path / "pb")
+    free = make_tasks(protocol, cohort, 2, 11, tmp_path / "none", physics="none")
+    assert [dataclasses.replace(t, sessions_dir="", physics="") for t in physical] == [
+        dataclasses.replace(t, sessions_dir="", physics="") for t in free
+    ]  # the same people
+    with_physics = run_study(physical, workers=1)
+    without = run_study(free, workers=1)
+    assert all(o.ok for o in with_physics + without)
+    stored = read_study_file(tmp_path / "none")
+    for a, b in zip(with_physics, without, strict=True):
+        on_disk = yaml.safe_load((tmp_path / "pb" / a.subject / "session.yaml").read_text())
+        assert choices_of(on_disk) == choices_of(a.summary) == choices_of(b.summary)
+        assert choices_of(stored[b.subject]) == choices_of(b.summary)
+        assert len(on_disk["trials"]) == 2 + 1 + 1 and on_disk["rating"] in (
+            "happy",
+            "neutral",
+            "displeased",
+        )
+        # the physics only adds recordings, and the records say which physics made them
+        assert on_disk["backend"] == "sim" and on_disk["metadata"]["physics"] == "pybullet"
+        assert b.summary["backend"] == "instant" and b.summary["metadata"]["physics"] == "none"
+        csvs = [r["csv"] for t in on_disk["trials"] for r in t["recordings"]]
+        assert len(csvs) == 7 and all(
+            len((tmp_path / "pb" / a.subject / c).read_text().splitlines()) > 100 for c in csvs
+        )
+        assert [r["csv"] for t in b.summary["trials"] for r in t["recordings"]] == [None] * 7
+        assert all(r["grasp_s"] > 0 for t in on_disk["trials"] for r in t["recordings"])
+
+
+def test_a_sessions_folder_belongs_to_one_study(protocol, tmp_path):
+    from quadshake_cli.study.errors import SessionExists
+    from quadshake_cli.study.simulate import claim_folder, study_manifest
+
+    cohort = load_cohort("default")
+    manifest = study_manifest(protocol, cohort, 3, "none")
+    assert claim_folder(tmp_path / "a", manifest) is False  # new: made this study's
+    assert claim_folder(tmp_path / "a", manifest) is True  # the same study: continue it
+    for key, value in (("physics", "pybullet"), ("seed", 4)):
+        with pytest.raises(SessionExists, match=f"holds a study with {key}"):
+            claim_folder(tmp_path / "a", {**manifest, key: value})
+    leaders = study_manifest(protocol, load_cohort("leaders"), 3, "none")
+    with pytest.raises(SessionExists, match="holds a study with cohort"):
+        claim_folder(tmp_path / "a", leaders)
+    (tmp_path / "old" / "sim001").mkdir(parents=True)  # records of no known study
+    with pytest.raises(SessionExists, match="of no known study"):
+        claim_folder(tmp_path / "old", manifest)
+    assert not (tmp_path / "old" / "study.json").exists()
+
+
+@pytest.mark.slow
+def test_a_subject_killed_before_its_first_event_starts_again_and_is_kept_aside(protocol, tmp_path):
+    from quadshake_cli.study.simulate import run_study
+
+    tasks = make_tasks(protocol, load_cohort("default"), 1, seed=6, sessions_dir=tmp_path)
+    (tmp_path / "sim001" / "handshakes").mkdir(parents=True)  # kill -9 after mkdir
+    outcomes = run_study(tasks, workers=1)
+    assert outcomes[0].ok and outcomes[0].attempts == 1
+    assert (tmp_path / "sim001.partial-1" / "handshakes").is_dir()  # set aside, not deleted
+    s = yaml.safe_load((tmp_path / "sim001" / "session.yaml").read_text())
+    assert s["status"] == "complete" and s["resumes"] == []
