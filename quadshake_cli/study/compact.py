@@ -59,14 +59,18 @@ class MemoryRecords:
         self.path = self.root / STUDY_FILE  # where the subject ends up (messages name it)
         self._events: list[dict[str, Any]] = []
         self._summary: dict[str, Any] | None = None
+        self.notes: list[str] = []  # notes for the operator (SessionRecords has some; none here)
 
-    def create(self) -> MemoryRecords:
-        if self._events:
-            raise SessionExists(f"subject {self.subject} already has records in memory")
+    def create(self, first_event: dict[str, Any]) -> MemoryRecords:
+        """Start the subject's records with their first event (as SessionRecords.create)."""
+        self.ensure_new()
+        self.append(first_event)
         return self
 
     def ensure_new(self) -> MemoryRecords:
-        return self.create()
+        if self._events:
+            raise SessionExists(f"subject {self.subject} already has records in memory")
+        return self
 
     def require(self) -> MemoryRecords:
         if not self._events:
@@ -88,6 +92,14 @@ class MemoryRecords:
         return plain(self._summary)
 
     def check_summary(self) -> None:
+        return None
+
+    def summary_disagreement(self) -> str | None:
+        """Never: the summary in memory is the one just written from the events."""
+        return None
+
+    def seal_tail(self) -> None:
+        """Nothing to seal: an event in memory is never torn."""
         return None
 
     def save_recording(self, name: str, recording) -> None:

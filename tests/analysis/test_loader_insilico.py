@@ -83,7 +83,7 @@ def test_a_study_without_any_physics_reports_choice_outcomes_only(mixed, tmp_pat
         subjects=["sim001", "sim002", "sim003"],
     )  # fmt: skip
     keys = [t.key for t in result.tables]
-    assert keys == ["table2", "satisfaction", "validation", "passive"]
+    assert keys == ["table2", "satisfaction", "validation", "per_subject", "passive"]
     names = {p.name for p in result.files}
     assert "satisfaction.png" in names and "metrics.png" not in names
     assert not any(n.startswith("sample_") for n in names)
