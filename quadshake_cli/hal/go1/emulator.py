@@ -280,12 +280,8 @@ class Go1Emulator:
         cmd = self.accept(data)
         if cmd is None:
             return
-        if not self._driven and self._damping:
-            state = self.last_state or self.plant.apply(cmd)  # frozen until first driven
-        else:
-            self._driven = True
-            with self._lock:
-                state = self.plant.apply(cmd)
+        with self._lock:
+            state = self.plant.apply(cmd)
         self.stats.applied += 1
         self.last_cmd, self.last_state = cmd, state
         self.answer(state, source, now_s)
