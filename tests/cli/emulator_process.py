@@ -42,7 +42,11 @@ def start_emulator(*args: str) -> tuple[subprocess.Popen, int, str]:
 def stop_emulator(proc: subprocess.Popen) -> tuple[int, str]:
     """Ctrl-C; (exit status, the rest of its stderr: the final counters)."""
     proc.send_signal(signal.SIGINT)
-    _, rest = proc.communicate(timeout=20)
+    try:
+        _, rest = proc.communicate(timeout=20)
+    except subprocess.TimeoutExpired:  # never leave an emulator running behind a test
+        proc.kill()
+        _, rest = proc.communicate(timeout=20)
     return proc.returncode, rest
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from emulator_process import start_emulator, stop_emulator
 
-from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator, PyBulletPlant, RecordingPlant
+from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator
 from quadshake_cli.hal.go1.link import RobotAddress, UdpLink
 from quadshake_cli.hal.go1.safety import damping_cmd
 from quadshake_cli.hal.go1.wire import BmsState, LowCmd, LowState, MotorState
@@ -52,17 +52,23 @@ def test_check_nothing_answers(cli) -> None:
     assert r.code == 4 and "no valid LowState" in r.err
 
 
-def test_check_passes_on_the_emulator_and_only_damps(cli) -> None:
-    plant = RecordingPlant(PyBulletPlant())
-    with Go1Emulator(plant, "127.0.0.1", 0).start() as emu:
-        port = str(emu.address[1])
+def test_check_passes_on_the_emulator_and_only_damps(cli, tmp_path) -> None:
+    from emulator_process import counters, read_journal, start_emulator, stop_emulator
+
+    journal = tmp_path / "journal.jsonl"  # the emulator in its own process (load-proof)
+    proc, port, _ = start_emulator("--lockstep", "--journal", str(journal))
+    try:
         r = cli(
-            "robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", port, "--seconds", "0.5"
-        )
+            "robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", str(port),
+            "--seconds", "0.5",
+        )  # fmt: skip
+    finally:
+        _, final = stop_emulator(proc)
     assert r.code == 0, r.err
     assert "passed" in r.out and "90 % (discharging)" in r.out and "FR_2" in r.out
-    assert len(plant.commands) > 100
-    assert all(c == damping_cmd() for c in plant.commands)  # never anything but damping
+    assert counters(final)["commands"] > 100
+    # never anything but damping: one switch into damping (the first command), none out of it
+    assert [e["damping"] for e in read_journal(journal)] == [True]
     # the emulated robot collapses in damping: calves at the mechanical stop, past the SDK limit
     assert "warning: joint positions" in r.err and "FR_2" in r.err
 

@@ -357,8 +357,9 @@ class Go1Emulator:
         """Serve on the robot's own clock until ``stop()``: every 1/rate_hz s the plant advances
         one step whether or not a command came, as a real robot's physics does.
 
-        Each period the newest valid LowCmd that arrived is applied and answered (one LowState
-        per command, through the fault injection); without a new one the last command is kept
+        Each period the newest valid LowCmd that arrived is applied, and every valid command of
+        the period is answered with the new state (one LowState per command, as the robot does,
+        through the fault injection); without a new one the last command is kept
         for hold_s (s), then the motors go passive (damping): a dead client is visible, the
         robot sags. A period the emulator itself overran is skipped, not replayed. Until the
         first command that is not damping the robot stands still at its spawn pose, answering
@@ -370,36 +371,33 @@ class Go1Emulator:
         from quadshake_cli.hal.go1.safety import damping_cmd
 
         self._running.set()
-        sched = PeriodicScheduler(1.0 / rate_hz)
+        sched = PeriodicScheduler(1.0 / rate_hz, spin_s=0.0)  # sleep, never spin
         passive = damping_cmd()
         last_cmd: LowCmd = passive
         last_cmd_s = -math.inf
         while self._running.is_set():
             now = sched.wait_next()
-            newest: tuple[LowCmd, tuple[str, int]] | None = None
+            newest: LowCmd | None = None
+            senders: list[tuple[str, int]] = []  # one answer per valid command, as the robot
             for data, source in self._datagrams():
                 cmd = self.accept(data)
                 if cmd is not None:
-                    newest = (cmd, source)
+                    newest = cmd
+                    senders.append(source)
             if newest is not None:
-                last_cmd, last_cmd_s = newest[0], now
+                last_cmd, last_cmd_s = newest, now
+                self.last_cmd = newest
                 self._driven = self._driven or not self._damping
             if not self._driven:  # no client has driven the motors yet: frozen at the spawn pose
-                if newest is not None:
-                    state = self.last_state or self.plant.apply(passive)
-                    self.last_state = state
-                    self.stats.applied += 1
-                    self.answer(state, newest[1], time.perf_counter())
-                self._flush_due(time.perf_counter())
-                continue
-            applied = last_cmd if now - last_cmd_s <= hold_s else passive
-            with self._lock:
-                state = self.plant.apply(applied)
+                state = self.last_state or self.plant.apply(passive)
+            else:
+                applied = last_cmd if now - last_cmd_s <= hold_s else passive
+                with self._lock:
+                    state = self.plant.apply(applied)
             self.last_state = state
-            if newest is not None:
+            for source in senders:
                 self.stats.applied += 1
-                self.last_cmd = newest[0]
-                self.answer(state, newest[1], time.perf_counter())
+                self.answer(state, source, time.perf_counter())
             self._flush_due(time.perf_counter())
         self.stats.missed_periods = sched.missed
 
@@ -682,12 +680,10 @@ def run_emulator(
         hand_hold_s=timing.hand_hold_s,
         motor=motor,
     )
-    if realtime:  # the robot's board is real-time: below the control process, on the first CPU
-        from quadshake_cli.hal.go1.control_process import ask_realtime
+    # the robot's board is real-time: below the control process, on the first CPU
+    from quadshake_cli.hal.go1.control_process import ask_realtime
 
-        emulator_realtime = ask_realtime(True, cpu=0, priority=EMULATOR_PRIORITY, who="emulator")
-    else:
-        emulator_realtime = "emulator: lock-step, real-time not asked for"
+    emulator_realtime = ask_realtime(True, cpu=0, priority=EMULATOR_PRIORITY, who="emulator")
     try:
         emulator = Go1Emulator(plant, host, port, faults, rng, journal=journal)
         emulator.realtime = emulator_realtime
