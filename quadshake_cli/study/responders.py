@@ -175,7 +175,8 @@ class KeyReader:
 
     def __init__(self, stream: IO[str]) -> None:
         self.fd = stream.fileno()
-        self._keys: collections.deque[str] = collections.deque()
+        #: (key, typed while the robot moved), oldest first
+        self._keys: collections.deque[tuple[str, bool]] = collections.deque()
         self._typed_key = threading.Condition()
         self._hung_up = False
         self._closing = threading.Event()
@@ -211,20 +212,27 @@ class KeyReader:
             self._saved = None
 
     def next_key(self, fresh: bool = False) -> str:
-        """The oldest key not yet used, waiting for one if none is queued; fresh: a key typed
-        from now on (the queued ones stay for later)."""
+        """The oldest key not yet used, waiting for one if none is queued; fresh: the oldest
+        key typed while the robot was still (keys typed during a motion stay for the question)."""
+
+        def first() -> int | None:
+            for i, (_, during_motion) in enumerate(self._keys):
+                if not (fresh and during_motion):
+                    return i
+            return None
+
         with self._typed_key:
-            skip = len(self._keys) if fresh else 0
-            self._typed_key.wait_for(lambda: len(self._keys) > skip or self._hung_up)
-            if len(self._keys) <= skip:
+            self._typed_key.wait_for(lambda: first() is not None or self._hung_up)
+            i = first()
+            if i is None:
                 return "q"  # the terminal is gone: stop safely
-            key = self._keys[skip]
-            del self._keys[skip]
+            key = self._keys[i][0]
+            del self._keys[i]
             return key
 
-    def _put(self, key: str) -> None:
+    def _put(self, key: str, during_motion: bool) -> None:
         with self._typed_key:
-            self._keys.append(key)
+            self._keys.append((key, during_motion))
             self._typed_key.notify_all()
 
     @contextlib.contextmanager
@@ -277,7 +285,7 @@ class KeyReader:
                 on_key("p")
             return
         if on_key is None or on_key(key):
-            self._put(key)
+            self._put(key, during_motion=on_stop is not None)
 
 
 def _is_terminal(stream: IO[str]) -> bool:

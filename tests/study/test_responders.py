@@ -64,13 +64,16 @@ def test_on_a_terminal_q_during_a_motion_stops_at_once_and_other_keys_are_kept(t
     assert termios.tcgetattr(slave)[3] & termios.ECHO  # the terminal is given back
 
 
-def test_a_pause_waits_for_a_new_key_and_leaves_the_typed_answer_for_the_question(terminal):
+def test_a_pause_takes_a_key_typed_while_still_and_leaves_the_motion_answer_for_the_question(
+    terminal,
+):
     master, _, responder = terminal
     reader = responder.reader()
     with responder.watch(lambda: None, lambda key: True):
         os.write(master, b"b")
         _wait(lambda: len(reader._keys) == 1)
-    threading.Timer(0.2, os.write, (master, b"c")).start()
+    os.write(master, b"c")  # typed before the pause is asked: still the key that ends it
+    _wait(lambda: len(reader._keys) == 2)
     assert responder.respond(Question("pause", "T01", "training", {})) == "c"
     assert responder.respond(PAIR) == "b"
 
