@@ -22,6 +22,9 @@ class Table:
     notes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        repeated = sorted({c for c in self.columns if self.columns.count(c) > 1})
+        if repeated:  # a long-format renderer names each cell by its column
+            raise ValueError(f"table {self.key!r}: column names repeated: {repeated}")
         for row in self.rows:
             if len(row) != len(self.columns):
                 raise ValueError(

@@ -22,3 +22,12 @@ def test_number_formats():
 def test_rows_must_match_columns():
     with pytest.raises(ValueError, match="2 cells"):
         Table("k", "t", ("a", "b", "c"), (("1", "2"),))
+
+
+def test_a_table_refuses_two_columns_of_one_name() -> None:
+    import pytest
+
+    from quadshake_cli.analysis.table import Table
+
+    with pytest.raises(ValueError, match="repeated"):
+        Table("mixed", "t", ("Metric", "p", "p"), (("a", "1", "2"),))

@@ -156,14 +156,19 @@ def _bench_config(tmp_path: Path, port: int) -> str:
 
 
 def test_check_takes_the_robot_address_from_a_bench_config(cli, tmp_path: Path) -> None:
-    plant = RecordingPlant(FixedPlant())
-    with Go1Emulator(plant, "127.0.0.1", 0).start() as emu:
-        port = emu.address[1]
+    from emulator_process import counters, read_journal, start_emulator, stop_emulator
+
+    journal = tmp_path / "journal.jsonl"  # the emulator in its own process (load-proof)
+    proc, port, _ = start_emulator("--lockstep", "--journal", str(journal))
+    try:
         config = _bench_config(tmp_path, port)
         r = cli("robot", "check", "--bench-config", config, "--seconds", "0.4")
+    finally:
+        _, final = stop_emulator(proc)
     assert r.code == 0, r.err
     assert f"127.0.0.1:{port}" in r.out and "passed" in r.out
-    assert len(plant.commands) > 50 and all(c == damping_cmd() for c in plant.commands)
+    assert counters(final)["commands"] > 50
+    assert [e["damping"] for e in read_journal(journal)] == [True]  # damping only, never out of it
 
 
 def test_try_takes_the_robot_address_from_a_bench_config(cli, tmp_path: Path) -> None:
