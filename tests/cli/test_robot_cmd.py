@@ -60,7 +60,7 @@ def test_check_passes_on_the_emulator_and_only_damps(cli, tmp_path) -> None:
     try:
         r = cli(
             "robot", "check", "--robot-ip", "127.0.0.1", "--robot-port", str(port),
-            "--seconds", "0.5",
+            "--seconds", "1.5",  # the heavier legs (rotor inertia) take ~1 s to collapse
         )  # fmt: skip
     finally:
         _, final = stop_emulator(proc)
