@@ -59,14 +59,18 @@ class MemoryRecords:
         self.path = self.root / STUDY_FILE  # where the subject ends up (messages name it)
         self._events: list[dict[str, Any]] = []
         self._summary: dict[str, Any] | None = None
+        self.notes: list[str] = []  # nothing is ever set aside in memory
 
-    def create(self) -> MemoryRecords:
-        if self._events:
-            raise SessionExists(f"subject {self.subject} already has records in memory")
+    def create(self, first_event: dict[str, Any]) -> MemoryRecords:
+        """Begin the subject's records with its first event (as SessionRecords.create)."""
+        self.ensure_new()
+        self._events.append(plain(first_event))
         return self
 
     def ensure_new(self) -> MemoryRecords:
-        return self.create()
+        if self._events:
+            raise SessionExists(f"subject {self.subject} already has records in memory")
+        return self
 
     def require(self) -> MemoryRecords:
         if not self._events:
