@@ -24,26 +24,30 @@ line is written, study-line:N half-way through writing it (see records.CrashPoin
 
 from __future__ import annotations
 
-import datetime as _dt
 import fcntl
+import functools
 import json
 import os
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from quadshake_cli.records import jsonl
+from quadshake_cli.records.layout import STUDY_FILE
+from quadshake_cli.records.schema import SchemaVersionError, schema_version
 from quadshake_cli.study.errors import CorruptRecords, SessionExists, SessionNotFound
-from quadshake_cli.study.records import CrashPoints, _jsonable
+from quadshake_cli.study.records import CrashPoints
 from quadshake_cli.study.subject import validate_subject_id
 
-STUDY_FILE = "insilico.jsonl"
+__all__ = ["FORMAT", "STUDY_FILE", "VERSION", "MemoryRecords", "StudyFile", "read_study_file"]
+
 FORMAT = "quadshake-insilico"
 VERSION = 1
 
 
 def plain(value: Any) -> Any:
     """value as it reads back from JSON (tuples → lists, numpy → Python), like a stored event."""
-    return json.loads(json.dumps(value, default=_jsonable))
+    return json.loads(json.dumps(value, default=jsonl.jsonable))
 
 
 class MemoryRecords:
@@ -106,10 +110,6 @@ class MemoryRecords:
         return None if path is None else str(path)
 
 
-def _now() -> str:
-    return _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%S")
-
-
 class StudyFile:
     """``<sessions>/insilico.jsonl``: the complete physics-free subjects of one study.
 
@@ -145,18 +145,7 @@ class StudyFile:
             self._fh = None
 
     def _repair_tail(self) -> None:
-        fh = self._fh
-        fh.seek(0)
-        data = fh.read()
-        if not data or data.endswith(b"\n"):
-            return
-        cut = data.rfind(b"\n") + 1
-        side = self.path.with_name(f"{STUDY_FILE}.torn-{_now()}")
-        side.write_bytes(data[cut:])
-        fh.truncate(cut)
-        fh.flush()
-        os.fsync(fh.fileno())
-        self.torn = side
+        self.torn = jsonl.seal_tail(self.path).torn
 
     def add(self, summary: dict[str, Any]) -> None:
         """Append one complete subject's summary as a single fsync'd line."""
@@ -168,15 +157,10 @@ class StudyFile:
             "subject": summary["subject"],
             "summary": summary,
         }
-        data = (json.dumps(line, separators=(",", ":"), default=_jsonable) + "\n").encode()
-        half = len(data) // 2
-        self._fh.write(data[:half])
+        halfway = None
         if self.crash.point == "study-line":  # a kill half-way through a line (crash tests)
-            self._fh.flush()
-            self.crash.reach("study-line")
-        self._fh.write(data[half:])
-        self._fh.flush()
-        os.fsync(self._fh.fileno())
+            halfway = functools.partial(self.crash.reach, "study-line")
+        jsonl.append_line(self._fh.fileno(), jsonl.encode_line(line), halfway)
         self.crash.reach("subject")
 
 
@@ -188,21 +172,18 @@ def read_study_file(sessions_dir: Path) -> dict[str, dict[str, Any]]:
 
 def _iter_lines(path: Path) -> Iterator[tuple[str, dict[str, Any]]]:
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        return
-    lines = text.split("\n")
-    for number, line in enumerate(lines, 1):
-        if not line.strip():
-            continue
-        try:
-            entry = json.loads(line)
-        except json.JSONDecodeError:
-            if number == len(lines):  # unterminated: a kill mid-write
-                return
-            raise CorruptRecords(
-                f"{path}: line {number} is not valid JSON; left untouched"
-            ) from None
-        if not isinstance(entry, dict) or entry.get("format") != FORMAT:
-            raise CorruptRecords(f"{path}: line {number} is not a {FORMAT} line; left untouched")
-        yield str(entry["subject"]), entry["summary"]
+        for number, _, entry in jsonl.read_lines(path):
+            if (
+                not isinstance(entry, dict)
+                or entry.get("format") != FORMAT
+                or not isinstance(entry.get("summary"), dict)
+            ):
+                raise CorruptRecords(
+                    f"{path}: line {number} is not a {FORMAT} line; left untouched"
+                )
+            schema_version(entry["summary"], f"{path}: line {number}")
+            yield str(entry["subject"]), entry["summary"]
+    except jsonl.BadLine as exc:
+        raise CorruptRecords(f"{exc}; left untouched") from None
+    except SchemaVersionError as exc:
+        raise CorruptRecords(str(exc)) from None

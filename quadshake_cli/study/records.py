@@ -12,11 +12,9 @@ written.
 
 from __future__ import annotations
 
-import contextlib
-import datetime as _dt
 import errno
+import functools
 import hashlib
-import json
 import os
 import shutil
 import signal
@@ -24,6 +22,13 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from quadshake_cli.records import jsonl
+from quadshake_cli.records import summary_file as summary_format
+from quadshake_cli.records.atomic import atomic_write_text as _atomic_write_text
+from quadshake_cli.records.atomic import fsync_dir as _fsync_dir
+from quadshake_cli.records.layout import EVENTS_FILE, HANDSHAKES_DIR, SESSION_FILE, utc_stamp
+from quadshake_cli.records.recording import write_recording
+from quadshake_cli.records.schema import SchemaVersionError, schema_version, versioned
 from quadshake_cli.study.errors import (
     CorruptRecords,
     RecordsUnwritable,
@@ -33,9 +38,7 @@ from quadshake_cli.study.errors import (
 )
 from quadshake_cli.study.subject import validate_subject_id
 
-SESSION_FILE = "session.yaml"
-EVENTS_FILE = "events.jsonl"
-HANDSHAKES_DIR = "handshakes"
+__all__ = ["EVENTS_FILE", "HANDSHAKES_DIR", "SESSION_FILE", "SessionRecords", "atomic_write_text"]
 
 
 class CrashPoints:
@@ -54,27 +57,11 @@ class CrashPoints:
                 os.kill(os.getpid(), signal.SIGKILL)
 
 
-def _fsync_dir(path: Path) -> None:
-    fd = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
 def atomic_write_text(path: Path, text: str, crash: CrashPoints | None = None) -> None:
-    """Write text to path so that a crash leaves either the old file or the new one."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", encoding="utf-8") as fh:
-        half = len(text) // 2
-        fh.write(text[:half])
-        if crash:
-            crash.reach("yaml")  # a crash half-way through a rewrite
-        fh.write(text[half:])
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    _fsync_dir(path.parent)
+    """records.atomic's write; with crash points, the "yaml" point is half-way through it."""
+    _atomic_write_text(
+        path, text, None if crash is None else functools.partial(crash.reach, "yaml")
+    )
 
 
 class SessionRecords:
@@ -144,7 +131,7 @@ class SessionRecords:
         if self.path.exists() or self.path.is_symlink():
             if not self.reusable():
                 raise self._exists()
-            aside = self.root / f".{self.subject}.unused-{_stamp()}"
+            aside = self.root / f".{self.subject}.unused-{utc_stamp()}"
             os.rename(self.path, aside)
             self.notes.append(
                 f"subject {self.subject} had records without any handshake (a refused or killed "
@@ -157,7 +144,7 @@ class SessionRecords:
                 shutil.rmtree(leftover)  # of a killed start (the caller holds the lock)
             staging.mkdir()
             (staging / HANDSHAKES_DIR).mkdir()
-            line = _line(first_event)
+            line = jsonl.encode_line(versioned(first_event))
             with open(staging / EVENTS_FILE, "wb") as fh:
                 fh.write(line)
                 fh.flush()
@@ -193,64 +180,30 @@ class SessionRecords:
         moved to events.jsonl.torn-<time> and noted. Never glues an event onto a partial line."""
         path = self.path / EVENTS_FILE
         try:
-            data = path.read_bytes()
-        except FileNotFoundError:
-            return
-        if not data or data.endswith(b"\n"):
-            return
-        cut = data.rfind(b"\n") + 1
-        tail = data[cut:]
-        try:
-            complete = isinstance(json.loads(tail.decode("utf-8")), dict)
-        except (UnicodeDecodeError, json.JSONDecodeError):
-            complete = False
-        try:
-            if complete:
-                with open(path, "ab") as fh:
-                    fh.write(b"\n")
-                    fh.flush()
-                    os.fsync(fh.fileno())
-                return
-            side = path.with_name(f"{EVENTS_FILE}.torn-{_stamp()}")
-            with open(side, "wb") as fh:
-                fh.write(tail)
-                fh.flush()
-                os.fsync(fh.fileno())
-            with open(path, "r+b") as fh:
-                fh.truncate(cut)
-                fh.flush()
-                os.fsync(fh.fileno())
-            _fsync_dir(self.path)
+            sealed = jsonl.seal_tail(path)
         except OSError as exc:
             raise _unwritable(self.path, exc) from None
-        self.notes.append(
-            f"{path.name} ended in a torn line ({len(tail)} bytes, a crash or a full disk "
-            f"mid-write); it was moved to {side.name} and the session continues from the last "
-            "complete event"
-        )
+        if sealed.torn is not None:
+            self.notes.append(
+                f"{path.name} ended in a torn line ({sealed.torn_bytes} bytes, a crash or a full "
+                f"disk mid-write); it was moved to {sealed.torn.name} and the session continues "
+                "from the last complete event"
+            )
 
     def append(self, event: dict[str, Any]) -> None:
         """Append one event as a JSON line, flushed and fsync'd before returning. If the write
         fails (a full disk), the log is cut back to its last complete line and RecordsUnwritable
         is raised: no partial line is left for the next event to be glued onto."""
-        line = _line(event)
+        line = jsonl.encode_line(event)
         path = self.path / EVENTS_FILE
         try:
             fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CLOEXEC)
         except OSError as exc:
             raise _unwritable(self.path, exc) from None
         try:
-            size = os.fstat(fd).st_size
-            try:
-                written = 0
-                while written < len(line):
-                    written += os.write(fd, line[written:])
-                os.fsync(fd)
-            except OSError as exc:
-                with contextlib.suppress(OSError):
-                    os.ftruncate(fd, size)
-                    os.fsync(fd)
-                raise _unwritable(self.path, exc) from None
+            jsonl.append_line(fd, line)
+        except OSError as exc:
+            raise _unwritable(self.path, exc) from None
         finally:
             os.close(fd)
         self._digest.update(line)
@@ -273,41 +226,29 @@ class SessionRecords:
             raise CorruptRecords(
                 f"{path} cannot be read ({exc.strerror}); the records were left untouched"
             ) from None
-        lines = data.split(b"\n")
-        for number, raw in enumerate(lines, 1):
-            last = number == len(lines)
-            if last and raw and not raw.endswith(b"}"):  # the unterminated line of a crash
-                return
-            if not raw.strip():
-                continue
-            try:
-                event = json.loads(raw.decode("utf-8"))
-            except UnicodeDecodeError:
-                raise CorruptRecords(
-                    f"{path}: line {number} is not UTF-8 text; the records were left untouched"
-                ) from None
-            except json.JSONDecodeError:
-                if last:
-                    return
-                raise CorruptRecords(
-                    f"{path}: line {number} is not valid JSON; the records were left untouched"
-                ) from None
-            if not isinstance(event, dict) or not isinstance(event.get("type"), str):
-                raise CorruptRecords(f"{path}: line {number} is not an event; left untouched")
-            self._digest.update(raw + b"\n")
-            self.log_count += 1
-            yield event
+        try:
+            for number, raw, event in jsonl.iter_lines(data, path):
+                if not isinstance(event, dict) or not isinstance(event.get("type"), str):
+                    raise CorruptRecords(f"{path}: line {number} is not an event; left untouched")
+                if not self.log_count:  # the first event carries the file's schema version
+                    schema_version(event, str(path))
+                    event = {k: v for k, v in event.items() if k != "schema_version"}
+                self._digest.update(raw + b"\n")
+                self.log_count += 1
+                yield event
+        except jsonl.BadLine as exc:
+            raise CorruptRecords(f"{exc}; the records were left untouched") from None
+        except SchemaVersionError as exc:
+            raise CorruptRecords(str(exc)) from None
 
     # --- the summary ------------------------------------------------------------------------
     def write_summary(self, summary: dict[str, Any]) -> None:
         """Rewrite session.yaml atomically, stamped with the event log it summarises."""
-        import yaml
-
         summary = {**summary, "events_log": {"count": self.log_count, "sha256": self.log_sha256}}
-        dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml when present: 10× faster
-        text = yaml.dump(summary, Dumper=dumper, sort_keys=False, allow_unicode=True, width=100)
         try:
-            atomic_write_text(self.path / SESSION_FILE, text, self.crash)
+            summary_format.write_summary(
+                self.path / SESSION_FILE, summary, functools.partial(self.crash.reach, "yaml")
+            )
         except OSError as exc:
             raise _unwritable(self.path, exc) from None
 
@@ -315,9 +256,8 @@ class SessionRecords:
         import yaml
 
         path = self.path / SESSION_FILE
-        loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
         try:
-            data = yaml.load(path.read_text(encoding="utf-8"), Loader=loader)
+            data = summary_format.load_summary(path)
         except FileNotFoundError:
             raise SessionNotFound(f"{path} does not exist") from None
         except (yaml.YAMLError, UnicodeDecodeError, RecursionError, ValueError):
@@ -331,6 +271,10 @@ class SessionRecords:
             ) from None
         if not isinstance(data, dict) or "subject" not in data:
             raise CorruptRecords(f"{path} is not a session summary; it was left untouched")
+        try:
+            schema_version(data, str(path))
+        except SchemaVersionError as exc:
+            raise CorruptRecords(str(exc)) from None
         return data
 
     def check_summary(self) -> None:
@@ -370,8 +314,7 @@ class SessionRecords:
     def save_recording(self, name: str, recording) -> Path:
         path = self.handshake_path(name)
         try:
-            recording.save_csv(path)
-            _fsync_dir(path.parent)
+            write_recording(path, recording)
         except OSError as exc:  # a full disk: the CSV is written atomically, so nothing half-made
             raise _unwritable(path.parent, exc) from None
         self.crash.reach("csv")
@@ -379,16 +322,6 @@ class SessionRecords:
 
     def relative(self, path: Path) -> str:
         return str(Path(path).relative_to(self.path))
-
-
-def _line(event: dict[str, Any]) -> bytes:
-    return (json.dumps(event, separators=(",", ":"), default=_jsonable) + "\n").encode("utf-8")
-
-
-def _stamp() -> str:
-    """A UTC time for file names: 20261217T051502.123Z."""
-    now = _dt.datetime.now(_dt.UTC)
-    return f"{now:%Y%m%dT%H%M%S}.{now.microsecond // 1000:03d}Z"
 
 
 def _unwritable(where: Path, exc: OSError) -> RecordsUnwritable:
@@ -401,12 +334,3 @@ def _unwritable(where: Path, exc: OSError) -> RecordsUnwritable:
     return RecordsUnwritable(
         f"cannot write the records in {where} ({reason}); nothing was changed; {fix}"
     )
-
-
-def _jsonable(value: Any) -> Any:
-    """numpy scalars and arrays, tuples and paths in events."""
-    if hasattr(value, "tolist"):
-        return value.tolist()
-    if isinstance(value, Path):
-        return str(value)
-    raise TypeError(f"cannot record {type(value).__name__} in an event")

@@ -6,10 +6,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.records.schema import PHASES, SCHEMA_VERSION
+from quadshake_cli.records.schema import STATUSES as STATUSES  # the summary's status values
 from quadshake_cli.study.errors import CorruptRecords
-
-PHASES = ("training", "optimized", "validation")
-STATUSES = ("running", "interrupted", "complete")
 
 
 def training_id(n: int) -> str:
@@ -167,7 +166,8 @@ class Session:
             self.status = "complete"
 
     def summary(self) -> dict[str, Any]:
-        """The session.yaml content: everything the analysis needs, in reading order."""
+        """The session.yaml content: everything the analysis needs, in reading order (its schema:
+        docs/records.md, version records.schema.SCHEMA_VERSION)."""
         s = self.started
         trials = []
         for t in self.trials.values():
@@ -197,6 +197,7 @@ class Session:
         wins = sum(1 for t in validation if t.answer == t.plan.get("optimized_slot"))
         opt = self.phase_trials("optimized")
         return {
+            "schema_version": SCHEMA_VERSION,
             "subject": self.subject,
             "status": self.status,
             "pilot": bool(s["pilot"] or self.any_virtual),
