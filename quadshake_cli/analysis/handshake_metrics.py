@@ -1,6 +1,6 @@
 """Every metric of one performed handshake, from its Recording CSV (one row per 1 kHz step).
 
-Columns used (see quadshake_cli.hal.recording): ``state`` (waiting / shaking / returning), ``z_d_m``
+Columns used (see quadshake_cli.records.recording, docs/records.md): ``state`` (waiting / shaking / returning), ``z_d_m``
 (commanded foot height on the shake axis, m), ``z_m`` (measured, m), ``hand_z_m`` (the hand's own
 motion, m, NaN where unknown), ``tau_*_nm`` (joint torques, N·m), ``dq_*_radps`` (joint rates, rad/s).
 Metrics are computed over the ``shaking`` window only.
@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from quadshake_cli.analysis import metrics as m
-from quadshake_cli.hal.recording import VECTOR_COLUMNS
+from quadshake_cli.records import recording as recording_format
+from quadshake_cli.records.recording import VECTOR_COLUMNS
 
 TORQUE_COLUMNS = VECTOR_COLUMNS["tau"]
 RATE_COLUMNS = VECTOR_COLUMNS["dq"]
@@ -62,31 +63,14 @@ def preload() -> None:
 
 
 def read_recording(path: Path, window: str | None = "shaking"):
-    """The columns of a Recording CSV that the metrics need, as a DataFrame.
-
-    window: keep only the rows from the first to the last one in this state (the metrics use no
-    others), found in the raw bytes before parsing; None keeps every row. Parsing is what costs
-    (~1 µs per row even for one column: pandas tokenizes every field), and a simulated handshake
-    spends over half its rows waiting for the grasp, so the window halves the cost. A list of
-    columns converts only those (~5 % faster than a callable, which also reads them)."""
-    import io
-
+    """The columns of a Recording CSV that the metrics need, as a DataFrame (the records' one
+    reader, `records.recording.read_recording`): window keeps only the rows from the first to the
+    last one in this state (the metrics use no others); None keeps every row. RecordingError
+    names a file that cannot be read."""
     import pandas as pd
 
     try:
-        raw = Path(path).read_bytes()
-        header_end = raw.find(b"\n") + 1
-        header = raw[:header_end].decode("utf-8", "replace").strip().split(",")
-        wanted = [c for c in header if c in USED_COLUMNS]
-        body = raw[header_end:] if header_end else b""
-        if window is not None and "state" in header[1:-1]:  # an inner column: ",state,"
-            tag = f",{window},".encode()
-            first = body.find(tag)
-            if first >= 0:
-                last = body.rfind(tag)
-                stop = body.find(b"\n", last)
-                body = body[body.rfind(b"\n", 0, first) + 1 : len(body) if stop < 0 else stop + 1]
-        return pd.read_csv(io.BytesIO(raw[:header_end] + body), usecols=wanted, engine="c")
+        return recording_format.read_recording(path, USED_COLUMNS, window)
     except (OSError, ValueError, pd.errors.ParserError) as exc:
         raise RecordingError(f"{path}: cannot read recording CSV ({exc})") from exc
 

@@ -176,9 +176,9 @@ def protocols_of(sessions_dir: Path, subjects: Iterable[str]) -> list[dict]:
 
 def write_html_report(out_dir: Path, **content) -> Path:
     """Write out_dir/index.html atomically (content: report_html's keyword arguments)."""
-    from quadshake_cli.analysis.report import _write_atomic  # the tables' atomic write
+    from quadshake_cli.records.atomic import atomic_write_text
 
     out_dir = Path(out_dir)
     path = out_dir / INDEX
-    _write_atomic(path, report_html(content.pop("tables"), out_dir, **content))
+    atomic_write_text(path, report_html(content.pop("tables"), out_dir, **content))
     return path

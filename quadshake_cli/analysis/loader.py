@@ -36,10 +36,17 @@ from quadshake_cli.analysis import schema as s
 from quadshake_cli.analysis.batch import Job, analyse_files
 from quadshake_cli.analysis.handshake_metrics import METRIC_KEYS
 from quadshake_cli.analysis.metrics_cache import MetricsCache
+from quadshake_cli.records import jsonl
+from quadshake_cli.records.layout import (
+    EVENTS_FILE,
+    SESSION_FILE,
+    STUDY_FILE,
+    STUDY_FORMAT,
+    study_line_summary,
+)
+from quadshake_cli.records.schema import SchemaVersionError, schema_version
+from quadshake_cli.records.summary_file import load_summary
 
-SESSION_FILE = "session.yaml"
-STUDY_FILE = "insilico.jsonl"  # physics-free studies: one summary per JSON line
-STUDY_FORMAT = "quadshake-insilico"
 NO_PHYSICS = "none"
 
 
@@ -167,26 +174,27 @@ def physics_of(summary: dict) -> str:
 def _study_file_summaries(path: Path, warnings: list[str]) -> list[tuple[str, dict]]:
     """(subject, summary) of each line of an insilico.jsonl; a torn last line is ignored, any other
     bad line is skipped with one warning."""
-    import json
+
+    def skip(bad: jsonl.BadLine) -> None:
+        warnings.append(f"{path}: line {bad.number} skipped ({bad.reason})")
 
     try:
-        lines = path.read_text(encoding="utf-8").split("\n")
-    except (OSError, UnicodeDecodeError) as exc:
+        lines = list(jsonl.read_lines(path, on_bad=skip))
+    except OSError as exc:
         warnings.append(f"{path}: skipped, cannot read it ({type(exc).__name__})")
         return []
     out = []
-    for number, line in enumerate(lines, 1):
-        if not line.strip():
+    for number, _, entry in lines:
+        summary = study_line_summary(entry)
+        if summary is None:
+            warnings.append(f"{path}: line {number} skipped (not a {STUDY_FORMAT} line)")
             continue
         try:
-            entry = json.loads(line)
-            if entry.get("format") != STUDY_FORMAT or not isinstance(entry.get("summary"), dict):
-                raise ValueError(f"not a {STUDY_FORMAT} line")
-        except (ValueError, AttributeError) as exc:
-            if number < len(lines):  # the unterminated last line of a kill mid-write is expected
-                warnings.append(f"{path}: line {number} skipped ({exc})")
+            schema_version(summary, f"line {number}")
+        except SchemaVersionError as exc:
+            warnings.append(f"{path}: {exc}; skipped")
             continue
-        out.append((str(entry["summary"].get("subject", entry.get("subject"))), entry["summary"]))
+        out.append((str(summary.get("subject", entry.get("subject"))), summary))
     return out
 
 
@@ -205,13 +213,16 @@ def _read_truth(
 def _read_summary(path: Path) -> dict:
     import yaml
 
-    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml: ~8× faster where present
     try:
-        data = yaml.load(path.read_text(encoding="utf-8"), Loader=loader)
+        data = load_summary(path)
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
         raise MalformedSession(f"cannot read it ({type(exc).__name__})") from None
     if not isinstance(data, dict) or "subject" not in data:
         raise MalformedSession("it is not a session summary")
+    try:
+        schema_version(data, "session.yaml")
+    except SchemaVersionError as exc:
+        raise MalformedSession(str(exc)) from None
     return data
 
 
@@ -248,7 +259,7 @@ def load_sessions(
     wanted = set(subjects) if subjects else None
     found = {p.parent for p in root.glob(f"*/{SESSION_FILE}")}
     if summaries is not None:
-        found |= {p.parent for p in root.glob("*/events.jsonl")}
+        found |= {p.parent for p in root.glob(f"*/{EVENTS_FILE}")}
     sources: list[tuple[str, Path, Callable[[], dict]]] = []
     for folder in sorted(f for f in found if not f.name.startswith(".")):
         path = folder / SESSION_FILE

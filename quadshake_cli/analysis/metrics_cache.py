@@ -13,10 +13,10 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-import os
 from pathlib import Path
 
 from quadshake_cli.analysis.handshake_metrics import METRIC_KEYS
+from quadshake_cli.records.atomic import atomic_write_text
 
 CACHE_FILE = ".metrics-cache.json"
 _SOURCES = ("metrics.py", "handshake_metrics.py", "dtw.py", "dtw_kernel.c")
@@ -82,8 +82,6 @@ class MetricsCache:
         if not self._dirty:
             return
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = self.path.with_name(f".{self.path.name}.tmp")
         payload = {"version": code_version(), "entries": self.entries}
-        tmp.write_text(json.dumps(payload), encoding="utf-8")
-        os.replace(tmp, self.path)
+        atomic_write_text(self.path, json.dumps(payload))
         self._dirty = False

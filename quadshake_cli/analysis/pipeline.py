@@ -6,7 +6,6 @@ nothing here prints.
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -16,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from quadshake_cli.analysis.table import Table
+from quadshake_cli.records.atomic import atomic_write_text
 
 
 @dataclass
@@ -34,12 +34,7 @@ class AnalysisResult:
 
 
 def _write_csv(frame, path: Path) -> Path:
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", newline="", encoding="utf-8") as fh:
-        frame.to_csv(fh, index=False)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
+    atomic_write_text(path, frame.to_csv(index=False, lineterminator="\n"))
     return path
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 from quadshake_cli.analysis.cohort import metrics_by_category, optimized_parameters
@@ -22,6 +21,7 @@ from quadshake_cli.analysis.table import Table
 from quadshake_cli.analysis.torque import torque_table
 from quadshake_cli.analysis.validation import win_rate_table
 from quadshake_cli.analysis.within_subject import within_subject_table
+from quadshake_cli.records.atomic import atomic_write_text
 
 
 def study_tables(
@@ -64,15 +64,6 @@ def study_tables(
     ]
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-
-
 def write_tables(tables: list[Table], out_dir: Path) -> list[Path]:
     """``tables.md`` (all tables) and ``tables.tex`` in out_dir, plus one ``<key>.md``/``.tex`` each."""
     out_dir = Path(out_dir)
@@ -80,10 +71,10 @@ def write_tables(tables: list[Table], out_dir: Path) -> list[Path]:
     paths = []
     for name, render in (("md", to_markdown), ("tex", to_latex)):
         combined = out_dir / f"tables.{name}"
-        _write_atomic(combined, "\n".join(render(t) for t in tables))
+        atomic_write_text(combined, "\n".join(render(t) for t in tables))
         paths.append(combined)
         for t in tables:
             single = out_dir / f"{t.key}.{name}"
-            _write_atomic(single, render(t))
+            atomic_write_text(single, render(t))
             paths.append(single)
     return paths

@@ -11,12 +11,11 @@ validation_pairs.
 
 from __future__ import annotations
 
-GROUPS = ("female", "male", "undisclosed")
+from quadshake_cli.records.schema import GROUPS, PHASES, RATINGS  # the records' vocabularies
+
 GROUP_LABELS = {"female": "F", "male": "M", "undisclosed": "U", "total": "T"}
-PHASES = ("training", "optimized", "validation")
 CATEGORIES = ("learning", "testing", "optimized")
 CATEGORY_LABELS = {"learning": "Learning phase", "testing": "Testing", "optimized": "Optimized"}
-RATINGS = ("happy", "neutral", "displeased")
 RATING_SCORE = {"displeased": 0.0, "neutral": 1.0, "happy": 2.0}
 PARAMETERS = ("amplitude_cm", "frequency_hz", "stiffness")
 OPTIMUM = {p: f"optimum_{p}" for p in PARAMETERS}

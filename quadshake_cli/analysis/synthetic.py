@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from quadshake_cli.hal.recording import COLUMNS, STATES
+from quadshake_cli.records.recording import COLUMNS, HAND_COLUMNS, STATES
 
 HAND_STIFFNESS = 150.0  # N/m, the toy hand's pull on the foot
 JOINT_GAINS = (0.05, 0.35, 0.25)  # m: torque per N of foot force, hip / thigh / calf
@@ -86,6 +86,6 @@ def synthetic_frame(
         pitch_rad=pitch,
     )
     if not hand_known:
-        for col in ("hand_x_m", "hand_y_m", "hand_z_m_leg"):
+        for col in HAND_COLUMNS:
             data[col] = np.full(n, np.nan)
     return pd.DataFrame(data, columns=list(COLUMNS))

@@ -1,5 +1,8 @@
 """A toy study written in the session runner's layout, for benchmarks and end-to-end dry runs.
 
+The files go through the records' own writers (`records.recording.write_recording`,
+`records.summary_file.write_summary`): the CSVs and session.yaml are those a session writes.
+
 Every summary is marked ``pilot: true, simulated: true``. Each toy person has a hidden preferred
 handshake, moves their hand at it, chooses the closer handshake of a pair (softmax on a scaled
 distance) and rates the optimum by its distance from the preference.
@@ -13,6 +16,11 @@ from pathlib import Path
 import numpy as np
 
 from quadshake_cli.analysis.synthetic import ToyHand, synthetic_frame
+from quadshake_cli.records.layout import HANDSHAKES_DIR, SESSION_FILE
+from quadshake_cli.records.recording import Recording, write_recording
+from quadshake_cli.records.summary_file import write_summary
+
+GRASP_S = 0.4  # s: synthetic_frame's default wait before the shake
 
 RANGES = {"amplitude_cm": (1.0, 10.0), "frequency_hz": (1.0, 3.5), "stiffness": (30.0, 200.0)}
 PERTURBATIONS = (
@@ -36,21 +44,11 @@ def _choose(a: dict, b: dict, pref: dict, rng: np.random.Generator) -> str:
     return "A" if rng.random() < 1.0 / (1.0 + math.exp(-gap)) else "B"
 
 
-def write_csv(frame, path: Path) -> None:
-    """The frame as CSV with 7 significant digits (what Recording.save_csv writes), ~5× faster
-    than DataFrame.to_csv for these all-numeric-but-one frames."""
-    columns = list(frame.columns)
-    row_format = ",".join("%s" if c == "state" else "%.7g" for c in columns)
-    values = frame.to_numpy(dtype=object)
-    lines = [",".join(columns), *(row_format % tuple(row) for row in values)]
-    text = "\n".join(lines).replace("nan", "")  # pandas writes NaN as an empty field
-    path.write_text(text + "\n")
-
-
 def _perform(folder: Path, name: str, slot: str, h: dict, hand: ToyHand, rng) -> dict:
     frame = synthetic_frame(h["amplitude_cm"], h["frequency_hz"], h["stiffness"], hand, rng)
-    write_csv(frame, folder / "handshakes" / f"{name}.csv")
-    return {"slot": slot, "csv": f"handshakes/{name}.csv", "grasp_s": 0.4, "replay": 0}
+    csv = f"{HANDSHAKES_DIR}/{name}.csv"
+    write_recording(folder / csv, Recording.from_frame(frame, grasp_s=GRASP_S))
+    return {"slot": slot, "csv": csv, "grasp_s": GRASP_S, "replay": 0}
 
 
 def _candidates(rng: np.random.Generator) -> list[dict[str, float]]:
@@ -70,7 +68,7 @@ def _candidates(rng: np.random.Generator) -> list[dict[str, float]]:
 
 def _subject(folder: Path, sid: str, rng, training_pairs: int, validation_pairs: int) -> dict:
     """Write one subject's CSVs; return its session summary."""
-    (folder / "handshakes").mkdir(parents=True, exist_ok=True)
+    (folder / HANDSHAKES_DIR).mkdir(parents=True, exist_ok=True)
     group = ("female", "male", "undisclosed")[int(rng.choice(3, p=[0.45, 0.45, 0.1]))]
     pref = {
         "amplitude_cm": float(rng.uniform(3, 7)),
@@ -167,13 +165,11 @@ def write_synthetic_study(
 
     With the defaults each subject has 2·10 + 1 + 2·6 = 33 handshakes. Returns the subject folders.
     """
-    import yaml
-
     folders = []
     for n in range(1, n_subjects + 1):
         sid = f"{n:02d}"
         folder = Path(root) / sid
         summary = _subject(folder, sid, rng, training_pairs, validation_pairs)
-        (folder / "session.yaml").write_text(yaml.safe_dump(summary, sort_keys=False))
+        write_summary(folder / SESSION_FILE, summary)
         folders.append(folder)
     return folders

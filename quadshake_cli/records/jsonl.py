@@ -44,10 +44,13 @@ def encode_line(value: dict[str, Any]) -> bytes:
     return (json.dumps(value, separators=(",", ":"), default=jsonable) + "\n").encode("utf-8")
 
 
-def iter_lines(data: bytes, path: Path) -> Iterator[tuple[int, bytes, Any]]:
+def iter_lines(
+    data: bytes, path: Path, on_bad: Callable[[BadLine], None] | None = None
+) -> Iterator[tuple[int, bytes, Any]]:
     """(line number, raw line without its newline, parsed value) of every complete line of
     ``data`` (the bytes of the file at ``path``, named in errors). Blank lines are skipped; a torn
-    last line is ignored; any other line that is not UTF-8 JSON raises BadLine."""
+    last line is ignored; any other line that is not UTF-8 JSON raises BadLine, or with
+    ``on_bad`` is passed to it and skipped (a reader that keeps what it can)."""
     lines = data.split(b"\n")
     for number, raw in enumerate(lines, 1):
         last = number == len(lines)  # non-empty only if the file does not end in a newline
@@ -55,24 +58,27 @@ def iter_lines(data: bytes, path: Path) -> Iterator[tuple[int, bytes, Any]]:
             continue
         try:
             value = json.loads(raw.decode("utf-8"))
-        except UnicodeDecodeError:
+        except (UnicodeDecodeError, json.JSONDecodeError) as exc:
             if last:
                 return
-            raise BadLine(path, number, "is not UTF-8 text") from None
-        except json.JSONDecodeError:
-            if last:
-                return
-            raise BadLine(path, number, "is not valid JSON") from None
+            text = isinstance(exc, json.JSONDecodeError)
+            bad = BadLine(path, number, "is not valid JSON" if text else "is not UTF-8 text")
+            if on_bad is None:
+                raise bad from None
+            on_bad(bad)
+            continue
         yield number, raw, value
 
 
-def read_lines(path: Path) -> Iterator[tuple[int, bytes, Any]]:
+def read_lines(
+    path: Path, on_bad: Callable[[BadLine], None] | None = None
+) -> Iterator[tuple[int, bytes, Any]]:
     """`iter_lines` of the file at ``path``; nothing if it does not exist. OSError if unreadable."""
     try:
         data = Path(path).read_bytes()
     except FileNotFoundError:
         return iter(())
-    return iter_lines(data, Path(path))
+    return iter_lines(data, Path(path), on_bad)
 
 
 @dataclass(frozen=True)

@@ -14,12 +14,15 @@
 from __future__ import annotations
 
 import datetime as _dt
+from typing import Any
 
 SESSION_FILE = "session.yaml"
 EVENTS_FILE = "events.jsonl"
 HANDSHAKES_DIR = "handshakes"
 STUDY_FILE = "insilico.jsonl"
-MANIFEST_FILE = "study.json"
+#: each line of STUDY_FILE: {"format": STUDY_FORMAT, "version": STUDY_FORMAT_VERSION, "subject", "summary"}
+STUDY_FORMAT = "quadshake-insilico"
+STUDY_FORMAT_VERSION = 1
 TORN_SUFFIX = ".torn-"
 
 
@@ -32,6 +35,14 @@ def utc_stamp() -> str:
 def torn_name(file_name: str) -> str:
     """The name a torn tail of ``file_name`` is moved to: events.jsonl.torn-<UTC stamp>."""
     return f"{file_name}{TORN_SUFFIX}{utc_stamp()}"
+
+
+def study_line_summary(entry: Any) -> dict[str, Any] | None:
+    """The summary held by one parsed line of STUDY_FILE; None if the line is not one of those."""
+    if not isinstance(entry, dict) or entry.get("format") != STUDY_FORMAT:
+        return None
+    summary = entry.get("summary")
+    return summary if isinstance(summary, dict) else None
 
 
 def subject_lock_name(subject: str) -> str:

@@ -15,10 +15,10 @@ import numpy as np
 
 from quadshake_cli.handshake.params import ParameterRanges
 from quadshake_cli.paths import cohorts_dir
+from quadshake_cli.records.schema import GROUPS
 from quadshake_cli.study.protocol import ProtocolError
 
 DISTRIBUTIONS = ("uniform", "normal", "constant")
-GROUPS = ("female", "male", "undisclosed")
 
 
 class CohortError(ProtocolError):

@@ -33,16 +33,15 @@ from pathlib import Path
 from typing import Any
 
 from quadshake_cli.records import jsonl
-from quadshake_cli.records.layout import STUDY_FILE
+from quadshake_cli.records.layout import STUDY_FILE, study_line_summary
+from quadshake_cli.records.layout import STUDY_FORMAT as FORMAT
+from quadshake_cli.records.layout import STUDY_FORMAT_VERSION as VERSION
 from quadshake_cli.records.schema import SchemaVersionError, schema_version
 from quadshake_cli.study.errors import CorruptRecords, SessionExists, SessionNotFound
 from quadshake_cli.study.records import CrashPoints
 from quadshake_cli.study.subject import validate_subject_id
 
 __all__ = ["FORMAT", "STUDY_FILE", "VERSION", "MemoryRecords", "StudyFile", "read_study_file"]
-
-FORMAT = "quadshake-insilico"
-VERSION = 1
 
 
 def plain(value: Any) -> Any:
@@ -173,16 +172,13 @@ def read_study_file(sessions_dir: Path) -> dict[str, dict[str, Any]]:
 def _iter_lines(path: Path) -> Iterator[tuple[str, dict[str, Any]]]:
     try:
         for number, _, entry in jsonl.read_lines(path):
-            if (
-                not isinstance(entry, dict)
-                or entry.get("format") != FORMAT
-                or not isinstance(entry.get("summary"), dict)
-            ):
+            summary = study_line_summary(entry)
+            if summary is None:
                 raise CorruptRecords(
                     f"{path}: line {number} is not a {FORMAT} line; left untouched"
                 )
-            schema_version(entry["summary"], f"{path}: line {number}")
-            yield str(entry["subject"]), entry["summary"]
+            schema_version(summary, f"{path}: line {number}")
+            yield str(entry["subject"]), summary
     except jsonl.BadLine as exc:
         raise CorruptRecords(f"{exc}; left untouched") from None
     except SchemaVersionError as exc:

@@ -15,7 +15,7 @@ from quadshake_cli.analysis.handshake_metrics import (
     recording_metrics,
 )
 from quadshake_cli.analysis.synthetic import HAND_STIFFNESS, ToyHand, synthetic_frame
-from quadshake_cli.hal.recording import Recording
+from quadshake_cli.records.recording import Recording
 
 
 def test_synchronous_handshake_with_a_larger_hand_motion():

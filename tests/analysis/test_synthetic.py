@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from quadshake_cli.analysis.synthetic import ToyHand, synthetic_frame
-from quadshake_cli.hal.recording import COLUMNS, Recording
+from quadshake_cli.records.recording import COLUMNS, Recording
 
 
 def test_columns_states_and_lengths():

@@ -5,7 +5,8 @@ import pandas as pd
 import yaml
 
 from quadshake_cli.analysis.synthetic import ToyHand, synthetic_frame
-from quadshake_cli.analysis.synthetic_study import write_csv, write_synthetic_study
+from quadshake_cli.analysis.synthetic_study import write_synthetic_study
+from quadshake_cli.records.recording import Recording, write_recording
 
 
 def test_layout_and_counts(tmp_path):
@@ -24,10 +25,10 @@ def test_layout_and_counts(tmp_path):
         assert opt == summary["optimum"]["handshake"]
 
 
-def test_fast_csv_reads_back_like_pandas(tmp_path):
+def test_synthetic_csv_through_the_records_writer_reads_back_like_pandas(tmp_path):
     frame = synthetic_frame(
         3.0, 2.0, 100.0, ToyHand(0.03, 2.0), np.random.default_rng(1), hand_known=False
     )
-    write_csv(frame, tmp_path / "a.csv")
+    write_recording(tmp_path / "a.csv", Recording.from_frame(frame))
     frame.to_csv(tmp_path / "b.csv", index=False, float_format="%.7g")
     assert pd.read_csv(tmp_path / "a.csv").equals(pd.read_csv(tmp_path / "b.csv"))
