@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 
 import pytest
 
@@ -12,18 +10,18 @@ from quadshake_cli.records import jsonl
 from quadshake_cli.records.atomic import atomic_write_text
 
 
-def test_a_kill_half_way_through_an_atomic_write_leaves_the_old_file(tmp_path):
+def test_a_write_broken_off_half_way_leaves_the_old_file(tmp_path):
+    """(A SIGKILL half-way is tested through study.records.atomic_write_text.)"""
     target = tmp_path / "a.txt"
     atomic_write_text(target, "old\n")
-    code = (
-        "import os, signal; from pathlib import Path; "
-        "from quadshake_cli.records.atomic import atomic_write_text; "
-        f"atomic_write_text(Path({str(target)!r}), 'new\\n' * 1000, "
-        "lambda: os.kill(os.getpid(), signal.SIGKILL))"
-    )
-    done = subprocess.run([sys.executable, "-c", code], check=False)
-    assert done.returncode == -9
+
+    def full_disk() -> None:
+        raise OSError(28, "No space left on device")
+
+    with pytest.raises(OSError):
+        atomic_write_text(target, "new\n" * 1000, full_disk)
     assert target.read_text() == "old\n"
+    assert (tmp_path / ".a.txt.tmp").read_text() == "new\n" * 500  # the half, never renamed
     atomic_write_text(target, "new\n")
     assert target.read_text() == "new\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"]
