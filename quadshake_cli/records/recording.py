@@ -143,11 +143,11 @@ def write_recording(path: Path, recording: Recording) -> None:
 
 def state_window(raw: bytes, state: str) -> tuple[int, int] | None:
     """Byte offsets [start, stop) in a recording CSV's bytes of the rows from the first to the
-    last one whose ``state`` field is ``state``; None if none is (or the rows are not regular).
+    last one whose ``state`` field is ``state``; None if none is (or there is no state column).
 
-    The state column is found by name in the header and each row's field by counting commas (the
-    writer's numbers hold none), so this depends on no column order; it runs in numpy, ~100×
-    faster than parsing the rows."""
+    The state column is found by name in the header, and a match of the label counts only where
+    it is that field of its row (the commas before it on its line are counted), so this depends
+    on no column order; the searches run in C (bytes.find), a small part of parsing the rows."""
     header_end = raw.find(b"\n") + 1
     if header_end == 0:
         return None
@@ -155,34 +155,32 @@ def state_window(raw: bytes, state: str) -> tuple[int, int] | None:
     if "state" not in header:
         return None
     k = header.index("state")
-    buf = np.frombuffer(raw, dtype=np.uint8)
-    ends = np.flatnonzero(buf == ord("\n"))
-    ends = ends[ends >= header_end]
-    if ends.size == 0:
+    label = state.encode("ascii")
+    first = _state_field(raw, label, k, header_end, forward=True)
+    if first is None:
         return None
-    starts = np.concatenate(([header_end], ends[:-1] + 1))
-    if k == 0:
-        fields = starts
-    else:
-        commas = np.flatnonzero(buf == ord(","))
-        at = np.searchsorted(commas, starts) + (k - 1)
-        if at[-1] >= commas.size:
+    last = _state_field(raw, label, k, header_end, forward=False)
+    stop = raw.find(b"\n", last)
+    return first, len(raw) if stop < 0 else stop + 1
+
+
+def _state_field(raw: bytes, label: bytes, k: int, body: int, forward: bool) -> int | None:
+    """The start of the first (forward) or last row after offset ``body`` whose field ``k`` is
+    exactly ``label``; None if there is none."""
+    lo, hi = body, len(raw)
+    while True:
+        at = raw.find(label, lo, hi) if forward else raw.rfind(label, lo, hi)
+        if at < 0:
             return None
-        fields = commas[at] + 1
-        if np.any(fields > ends):  # a row with fewer fields than the header
-            return None
-    label = np.frombuffer(state.encode("ascii"), dtype=np.uint8)
-    stop = fields + label.size
-    ok = stop < buf.size
-    match = np.zeros(fields.size, dtype=bool)
-    idx = np.flatnonzero(ok)
-    match[idx] = buf[stop[idx]] == ord(",") if k < len(header) - 1 else buf[stop[idx]] == ord("\n")
-    for i, byte in enumerate(label):
-        match[idx] &= buf[fields[idx] + i] == byte
-    rows = np.flatnonzero(match)
-    if rows.size == 0:
-        return None
-    return int(starts[rows[0]]), int(ends[rows[-1]] + 1)
+        row = raw.rfind(b"\n", 0, at) + 1
+        end = at + len(label)
+        whole = (at == row or raw[at - 1] == 44) and (end == len(raw) or raw[end] in b",\r\n")
+        if whole and row >= body and raw.count(b",", row, at) == k:
+            return row
+        if forward:
+            lo = at + 1
+        else:
+            hi = end - 1
 
 
 def read_recording(
