@@ -43,8 +43,3 @@ def study_line_summary(entry: Any) -> dict[str, Any] | None:
         return None
     summary = entry.get("summary")
     return summary if isinstance(summary, dict) else None
-
-
-def subject_lock_name(subject: str) -> str:
-    """The lock file of a subject, hidden beside its folder."""
-    return f".{subject}.lock"
