@@ -19,7 +19,14 @@ from quadshake_cli.analysis.handshake_metrics import METRIC_KEYS
 from quadshake_cli.records.atomic import atomic_write_text
 
 CACHE_FILE = ".metrics-cache.json"
-_SOURCES = ("metrics.py", "handshake_metrics.py", "dtw.py", "dtw_kernel.c")
+#: the files whose code makes the metrics (relative to analysis/); the CSV reader is the records'
+_SOURCES = (
+    "metrics.py",
+    "handshake_metrics.py",
+    "dtw.py",
+    "dtw_kernel.c",
+    "../records/recording.py",
+)
 
 
 @functools.cache
