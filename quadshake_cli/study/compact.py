@@ -62,12 +62,12 @@ class MemoryRecords:
         self.path = self.root / STUDY_FILE  # where the subject ends up (messages name it)
         self._events: list[dict[str, Any]] = []
         self._summary: dict[str, Any] | None = None
-        self.notes: list[str] = []  # nothing is ever set aside in memory
+        self.notes: list[str] = []  # notes for the operator (SessionRecords has some; none here)
 
     def create(self, first_event: dict[str, Any]) -> MemoryRecords:
-        """Begin the subject's records with its first event (as SessionRecords.create)."""
+        """Start the subject's records with their first event (as SessionRecords.create)."""
         self.ensure_new()
-        self._events.append(plain(first_event))
+        self.append(first_event)
         return self
 
     def ensure_new(self) -> MemoryRecords:
@@ -95,6 +95,14 @@ class MemoryRecords:
         return plain(self._summary)
 
     def check_summary(self) -> None:
+        return None
+
+    def summary_disagreement(self) -> str | None:
+        """Never: the summary in memory is the one just written from the events."""
+        return None
+
+    def seal_tail(self) -> None:
+        """Nothing to seal: an event in memory is never torn."""
         return None
 
     def save_recording(self, name: str, recording) -> None:

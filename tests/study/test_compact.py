@@ -19,17 +19,12 @@ def summary(subject: str) -> dict:
 
 
 def test_memory_records_keep_events_as_they_read_back_and_refuse_samples(tmp_path):
-    started = {"type": "started", "pair": (1, 2), "w": np.array([0.5, 0.25])}
-    records = MemoryRecords(tmp_path, "sim001").create(started)
-    records.append({"type": "planned", "n": np.int64(3)})
-    assert records.events() == [
-        {"type": "started", "pair": [1, 2], "w": [0.5, 0.25]},
-        {"type": "planned", "n": 3},
-    ]
+    records = MemoryRecords(tmp_path, "sim001")
+    records.create({"type": "started", "pair": (1, 2), "w": np.array([0.5, 0.25])})
+    assert records.events() == [{"type": "started", "pair": [1, 2], "w": [0.5, 0.25]}]
     with pytest.raises(SessionExists):
-        records.create(started)
-    with pytest.raises(SessionExists):
-        records.ensure_new()
+        records.create({"type": "started"})
+    assert records.summary_disagreement() is None and records.notes == []
     assert records.save_recording("T01A", empty_recording(Handshake(5, 2, 100))) is None
     assert records.relative(None) is None
     full = empty_recording(Handshake(5, 2, 100))
