@@ -262,7 +262,7 @@ def power_profile(seed: int = 3) -> list[tuple[str, float, float]]:
     from quadshake_cli.hal.sim.hand import HandParams
     from quadshake_cli.handshake.params import Handshake
 
-    hand = HandParams.sample(np.random.default_rng([seed, 0x4A1D])).with_preference(8.0, 3.0)
+    hand = HandParams.of_virtual_subject(seed).with_preference(8.0, 3.0)
     plant = _PowerPlant(
         PyBulletPlant(hand, np.random.default_rng(seed), cue_quiet_s=2.5, hand_hold_s=3.3)
     )

@@ -56,6 +56,7 @@ def utility_shares(out: Path, seed: int) -> pd.DataFrame:
     import yaml
 
     from quadshake_cli.handshake.params import ParameterRanges
+    from quadshake_cli.seeds import Purpose, generator
     from quadshake_cli.study.responders import VirtualSubject
 
     ranges = ParameterRanges()
@@ -67,7 +68,7 @@ def utility_shares(out: Path, seed: int) -> pd.DataFrame:
         if not truth or not optimum:
             continue
         user = VirtualSubject.from_description(truth["seed"], truth, ranges).user
-        rng = np.random.default_rng([truth["seed"], 0xA7E])
+        rng = generator(truth["seed"], Purpose.RATING_REFERENCE)
         reference = np.column_stack(
             [
                 rng.uniform(ranges.amplitude_cm.low, ranges.amplitude_cm.high, 200),

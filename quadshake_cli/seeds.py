@@ -26,9 +26,19 @@ class Purpose(IntEnum):
     RATING_REFERENCE = 0xA7E  #: the random handshakes a virtual subject's rating is judged among
     SIM_TRIAL_VARIATION = 0x51A  #: the simulator's trial-to-trial variation of the hand
     STUDY_SUBJECT = 0x5C0  #: a simulated study's subject seeds (per subject)
-    COMPARE_SUBJECT = 0xB007  #: the virtual people of `simulate compare`
+    PROTOCOL_BOOTSTRAP = 0xB007  #: `simulate compare`: one protocol's bootstrap intervals
+    PAIRED_BOOTSTRAP = 0xD1FF  #: `simulate compare`: the bootstrap of paired protocol differences
 
 
-def generator(seed: int, purpose: Purpose, *index: int) -> np.random.Generator:
+class EmulatorPurpose(IntEnum):
+    """The purpose mixed into an emulated Go1's own seed (``robot emulate --seed``), not a subject's.
+
+    A separate registry: its values are historical and overlap :class:`Purpose`'s small ones, which
+    is harmless because the two are never mixed into the same seed (a robot's vs a person's)."""
+
+    PLANT = 1  #: the emulated robot's PyBullet plant (its hand's trial-to-trial variation)
+
+
+def generator(seed: int, purpose: Purpose | EmulatorPurpose, *index: int) -> np.random.Generator:
     """The Generator for ``purpose`` under ``seed`` (and an optional index, e.g. the trial)."""
     return np.random.default_rng([int(seed), int(purpose), *(int(i) for i in index)])

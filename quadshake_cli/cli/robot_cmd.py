@@ -41,8 +41,6 @@ def try_cmd(
     bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Perform one handshake (with a virtual hand on the simulator) and report what happened."""
-    import numpy as np
-
     from quadshake_cli.analysis.handshake_metrics import handshake_metrics
     from quadshake_cli.handshake.params import Handshake
     from quadshake_cli.study.backends import BackendOptions, robot_factory
@@ -55,7 +53,7 @@ def try_cmd(
     if backend == "sim":
         from quadshake_cli.hal.sim.hand import HandParams
 
-        hand = HandParams.sample(np.random.default_rng([subject_seed, 0x4A1D]))
+        hand = HandParams.of_virtual_subject(subject_seed)
     options = BackendOptions(
         backend, gui, robot_ip, robot_port, hand=hand, seed=subject_seed, bench_config=bench_config
     )

@@ -219,11 +219,9 @@ def start(
     responder = _responder(env, virtual_subject, no_input, p)
     hand = getattr(responder, "hand", None) if backend == "sim" else None
     if backend == "sim" and hand is None:
-        import numpy as np
-
         from quadshake_cli.hal.sim.hand import HandParams
 
-        hand = HandParams.sample(np.random.default_rng([seed, 0x4A1D]))
+        hand = HandParams.of_virtual_subject(seed)
     options = _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_config)
     make_robot = robot_factory(p, options)  # validates the backend before any record is written
     _hold(ctx, env, backend_lock(options))  # one process per robot
@@ -281,11 +279,9 @@ def resume(
     responder = _responder(env, virtual_subject, no_input, p)
     hand = getattr(responder, "hand", None) if backend == "sim" else None
     if backend == "sim" and hand is None:
-        import numpy as np
-
         from quadshake_cli.hal.sim.hand import HandParams
 
-        hand = HandParams.sample(np.random.default_rng([runner.session.seed, 0x4A1D]))
+        hand = HandParams.of_virtual_subject(runner.session.seed)
     runner.responder = responder
     options = _backend_options(
         backend, gui, robot_ip, robot_port, hand, runner.session.seed, bench_config

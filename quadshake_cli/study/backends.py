@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from quadshake_cli.hal.robot import BackendUnavailable, Robot
+from quadshake_cli.seeds import Purpose, generator
 from quadshake_cli.study.protocol import Protocol
 
 BACKENDS = ("sim", "go1")
@@ -107,8 +108,6 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
 
     def make() -> Robot:
         if options.backend == "sim":
-            import numpy as np
-
             from quadshake_cli.hal.sim.robot import SimRobot
 
             return SimRobot(
@@ -117,7 +116,7 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
                 return_s=protocol.return_s,
                 grasp_timeout_s=protocol.grasp_timeout_s,
                 hand=options.hand,
-                rng=np.random.default_rng([options.seed, 0x51A]),
+                rng=generator(options.seed, Purpose.SIM_TRIAL_VARIATION),
                 gui=options.gui,
                 restore_between=True,
             )

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from quadshake_cli.analysis.table import Table
+from quadshake_cli.seeds import Purpose, generator
 
 BOOTSTRAP = 2000
 Z_95, Z_POWER_80 = 1.959964, 0.841621  # two-sided 5 % test, 80 % power
@@ -88,7 +89,7 @@ def bootstrap(values: np.ndarray, rng: np.random.Generator, statistic=np.mean) -
 
 def summarize(name: str, rows: list[dict], seed: int) -> ProtocolResult:
     """rows: one per subject with regret, distance, validation_wins/pairs, rating."""
-    rng = np.random.default_rng([seed, 0xB007])
+    rng = generator(seed, Purpose.PROTOCOL_BOOTSTRAP)
     regret = np.array([r["regret"] for r in rows])
     distance = np.array([r["distance"] for r in rows])
     # Win rate per subject (share of that subject's validation pairs won), averaged over subjects.
@@ -196,7 +197,7 @@ def paired_differences(
 ) -> list[PairedDifference]:
     """Every pair of protocols (in the order given) × every metric, on the subjects that
     completed under both (rows carry a "subject" key: the same ID is the same virtual person)."""
-    rng = np.random.default_rng([seed, 0xD1FF])
+    rng = generator(seed, Purpose.PAIRED_BOOTSTRAP)
     values = {
         name: {r["subject"]: subject_values(r) for r in rows}
         for name, rows in rows_by_protocol.items()

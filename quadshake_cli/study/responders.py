@@ -16,6 +16,7 @@ from typing import IO, Protocol
 import numpy as np
 
 from quadshake_cli.handshake.params import Handshake, ParameterRanges
+from quadshake_cli.seeds import Purpose, generator
 from quadshake_cli.study.errors import MissingAnswer
 
 PAIR_KEYS = {"a": "A", "b": "B", "=": "equal"}
@@ -301,10 +302,9 @@ class VirtualSubject:
         from quadshake_cli.learning import SimulatedUser
 
         self.seed = seed
-        root = np.random.default_rng([seed, 0x5EED])
+        root = generator(seed, Purpose.VIRTUAL_PREFERENCES)
         self.user = user if user is not None else SimulatedUser.sample(root, ranges)
         self._hand = hand
-        self._hand_rng = np.random.default_rng([seed, 0x4A1D])
         self.ranges = ranges
 
     @classmethod
@@ -323,7 +323,7 @@ class VirtualSubject:
             ranges=ranges,
             leads=bool(description.get("leads", False)),
         )
-        base = HandParams.sample(np.random.default_rng([seed, 0x4A1D]))
+        base = HandParams.of_virtual_subject(seed)
         hand = replace(base, **description["hand"])
         return cls(seed, ranges, user=user, hand=hand)
 
@@ -346,7 +346,7 @@ class VirtualSubject:
             from quadshake_cli.hal.sim.hand import HandParams
 
             a, f, _ = self.user.ideal_point
-            base = HandParams.sample(self._hand_rng)
+            base = HandParams.of_virtual_subject(self.seed)
             self._hand = base.with_preference(float(a), float(max(f, 1.2)))
         return self._hand
 
@@ -365,7 +365,7 @@ class VirtualSubject:
 
     def rate(self, handshake: Handshake) -> str:
         """happy / neutral / displeased from where the handshake's utility falls among random ones."""
-        rng = np.random.default_rng([self.seed, 0xA7E])
+        rng = generator(self.seed, Purpose.RATING_REFERENCE)
         r = self.ranges
         reference = np.column_stack(
             [

@@ -15,11 +15,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-import numpy as np
-
 from quadshake_cli import __version__
 from quadshake_cli.hal.robot import GraspTimeout, Robot, RobotFault
 from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.seeds import Purpose, generator
 from quadshake_cli.study.candidates import make_candidates, validation_alternatives
 from quadshake_cli.study.errors import InterruptedSession, ResumeMismatch, StudyError
 from quadshake_cli.study.learner import StudyLearner
@@ -43,9 +42,6 @@ from quadshake_cli.study.session import (
     training_id,
     validation_id,
 )
-
-# Purposes mixed into the seed of every Generator (never reuse one for two jobs).
-SEED_CANDIDATES, SEED_ORDER, SEED_VALIDATION = 1, 2, 3
 
 
 def now() -> str:
@@ -143,7 +139,7 @@ class SessionRunner:
 
         robot: "IP:PORT" of a Go1 (None: "sim" on the simulator). The folder appears complete
         with its first event or not at all (SessionRecords.create)."""
-        rng = np.random.default_rng([seed, SEED_CANDIDATES])
+        rng = generator(seed, Purpose.CANDIDATES)
         candidates = make_candidates(protocol, rng)
         setup = {
             "backend": backend,
@@ -384,7 +380,7 @@ class SessionRunner:
         i, j = self.learner.next_pair(belief, asked, n)
         if (
             self.protocol.counterbalance
-            and np.random.default_rng([self.session.seed, SEED_ORDER, n]).random() < 0.5
+            and generator(self.session.seed, Purpose.TRAINING_ORDER, n).random() < 0.5
         ):
             i, j = j, i
         cands = self.session.candidates
@@ -495,7 +491,7 @@ class SessionRunner:
         seeded Generator, so the pairs already planned come out the same and are skipped."""
         assert self.protocol is not None
         optimum = self.session.trials[OPTIMIZED_ID].handshakes["O"]
-        rng = np.random.default_rng([self.session.seed, SEED_VALIDATION])
+        rng = generator(self.session.seed, Purpose.VALIDATION)
         alternatives = validation_alternatives(optimum, self.protocol)
         order = rng.permutation(len(alternatives))[: self.protocol.validation_pairs]
         for n, index in enumerate(order, 1):

@@ -29,7 +29,8 @@ from typing import Any
 
 import numpy as np
 
-SEED_SUBJECT = 0x5C0
+from quadshake_cli.seeds import Purpose, generator
+
 #: --physics → the session backend recorded with the subject
 PHYSICS_BACKENDS = {"none": "instant", "pybullet": "sim"}
 MANIFEST_FILE = "study.json"
@@ -84,7 +85,7 @@ def make_tasks(
     check_physics(physics)
     tasks = []
     for i in range(subjects):
-        rng = np.random.default_rng([seed, SEED_SUBJECT, i])
+        rng = generator(seed, Purpose.STUDY_SUBJECT, i)
         tasks.append(
             SubjectTask(
                 index=i,

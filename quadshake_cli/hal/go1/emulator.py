@@ -46,6 +46,7 @@ from quadshake_cli.hal.go1.wire import (
     decode_low_cmd,
     encode_low_state,
 )
+from quadshake_cli.seeds import EmulatorPurpose, generator
 
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8007
@@ -680,7 +681,7 @@ def run_emulator(
     rng = np.random.default_rng(seed)
     plant = PyBulletPlant(
         hand=hand,
-        rng=np.random.default_rng([seed, 1]),
+        rng=generator(seed, EmulatorPurpose.PLANT),
         gui=gui,
         cue_quiet_s=timing.cue_quiet_s,
         hand_hold_s=timing.hand_hold_s,

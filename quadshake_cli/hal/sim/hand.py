@@ -119,6 +119,13 @@ class HandParams:
             load_share=float(rng.uniform(0.1, 0.3)),
         )
 
+    @classmethod
+    def of_virtual_subject(cls, seed: int) -> HandParams:
+        """The hand of the virtual subject with this seed: the one definition every command uses."""
+        from quadshake_cli.seeds import Purpose, generator
+
+        return cls.sample(generator(seed, Purpose.VIRTUAL_HAND))
+
 
 def _minimum_jerk(u: float) -> float:
     u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
