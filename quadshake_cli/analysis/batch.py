@@ -1,19 +1,26 @@
-"""Metrics of many Recording CSVs, spread over worker processes (one handshake per task), and the
-same worker pool for any list of independent tasks (the report's figures)."""
+"""Metrics of many Recording CSVs, spread over the worker processes of ``process_pool`` (a chunk
+of handshakes per task)."""
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
-from typing import TypeVar
 
-from quadshake_cli.analysis.handshake_metrics import RecordingError, preload, recording_metrics
+from quadshake_cli.analysis.handshake_metrics import RecordingError, recording_metrics
 from quadshake_cli.analysis.metrics_cache import MetricsCache, entry_key
+from quadshake_cli.process_pool import default_workers, run_parallel
 
-T = TypeVar("T")
+#: what the analysis's workers import (metrics: pandas, scipy.signal; figures: matplotlib), once
+#: in the fork server instead of in every worker (~2 s each)
+WORKER_PRELOAD = (
+    "pandas",
+    "scipy.signal",
+    "matplotlib.pyplot",
+    "quadshake_cli.analysis.handshake_metrics",
+    "quadshake_cli.analysis.figures",
+)
 
 
 @dataclass(frozen=True)
@@ -40,14 +47,6 @@ def _run(job: Job, fs: float | None) -> Outcome:
         return Outcome(job.path, None, str(exc))
     except MemoryError as exc:  # e.g. DTW of a recording far longer than any handshake
         return Outcome(job.path, None, f"{job.path}: cannot be analysed (MemoryError: {exc})")
-
-
-def default_workers() -> int:
-    """One worker per available CPU."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on Linux
-        return max(1, os.cpu_count() or 1)
 
 
 def _run_chunk(jobs: Sequence[Job], fs: float | None) -> list[Outcome]:
@@ -100,45 +99,9 @@ def _compute(
         from quadshake_cli.analysis.dtw import kernel_available
 
         kernel_available()  # build the kernel once here, not in every worker at the same time
-        preload()  # and import scipy.signal once, before the workers fork
     # ~16 chunks per worker: few round trips, and the last ones short enough (~0.5 s for a
     # 25-subject study) that the workers finish together
     size = max(1, -(-len(jobs) // (16 * workers)))
     chunks = [partial(_run_chunk, jobs[i : i + size], fs) for i in range(0, len(jobs), size)]
-    return [outcome for chunk in run_parallel(chunks, workers, while_waiting) for outcome in chunk]
-
-
-def worker_pool(workers: int):
-    """A ProcessPoolExecutor of ``workers`` processes, forked where the platform allows: fork
-    starts a worker in ~10 ms with everything this process imported (numpy, the DTW kernel,
-    matplotlib) already loaded; spawn re-imports everything in every worker (~0.5 s CPU each)."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("fork" if "fork" in methods else None)
-    return ProcessPoolExecutor(max_workers=workers, mp_context=context)
-
-
-def _call(task: Callable[[], T]) -> T:
-    return task()
-
-
-def run_parallel(
-    tasks: Sequence[Callable[[], T]],
-    workers: int | None = None,
-    while_waiting: Callable[[], None] | None = None,
-) -> list[T]:
-    """Each task's result, in order. tasks: picklable callables without arguments (module-level
-    functions or functools.partial of them). workers = 1 runs them here, after while_waiting;
-    otherwise while_waiting runs in this process while the workers run the tasks."""
-    workers = default_workers() if workers is None else max(1, int(workers))
-    if workers == 1 or len(tasks) < 2:
-        if while_waiting is not None:
-            while_waiting()
-        return [task() for task in tasks]
-    with worker_pool(min(workers, len(tasks))) as pool:
-        futures = [pool.submit(_call, task) for task in tasks]
-        if while_waiting is not None:
-            while_waiting()
-        return [future.result() for future in futures]
+    done = run_parallel(chunks, workers, while_waiting, preload=WORKER_PRELOAD)
+    return [outcome for chunk in done for outcome in chunk]

@@ -152,11 +152,12 @@ def analyze(
     exclusions: per-metric exclusion rules (analysis.exclusions.ExclusionRule); None reads
     ``exclusions.yaml`` in sessions_dir (none if absent). The CSVs keep every value.
     """
-    from quadshake_cli.analysis.batch import run_parallel
+    from quadshake_cli.analysis.batch import WORKER_PRELOAD
     from quadshake_cli.analysis.exclusions import EXCLUSIONS_FILE, load_exclusion_rules
     from quadshake_cli.analysis.loader import load_sessions
     from quadshake_cli.analysis.metrics_cache import CACHE_FILE, MetricsCache
     from quadshake_cli.analysis.report import study_tables, write_tables
+    from quadshake_cli.process_pool import run_parallel
 
     clock = {} if timings is None else timings
     if exclusions is None:
@@ -220,7 +221,8 @@ def analyze(
         result.files.append(_html_report(result, data, sessions_dir, out_dir))
         return result
     t2 = time.perf_counter()
-    figure_paths = run_parallel(figure_tasks(data, out_dir), workers, while_waiting=csv_and_tables)
+    tasks = figure_tasks(data, out_dir)
+    figure_paths = run_parallel(tasks, workers, csv_and_tables, preload=WORKER_PRELOAD)
     result.files.extend(figure_paths)
     clock["figures"] = time.perf_counter() - t2
     result.files.append(_html_report(result, data, sessions_dir, out_dir))

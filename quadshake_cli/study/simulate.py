@@ -254,11 +254,11 @@ def run_tasks(
         for task in tasks:
             done(run_with_retry(task, run))
     else:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+        from concurrent.futures import as_completed
 
-        ctx = multiprocessing.get_context("spawn")  # no inherited simulator or file state
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        from quadshake_cli.process_pool import worker_pool
+
+        with worker_pool(workers) as pool:  # workers inherit no simulator or file state
             futures = [pool.submit(run_with_retry, task, run) for task in tasks]
             for future in as_completed(futures):
                 done(future.result())

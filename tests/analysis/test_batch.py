@@ -55,7 +55,7 @@ def test_run_parallel_keeps_order_and_overlaps_the_callers_work(workers):
     import functools
     import os
 
-    from quadshake_cli.analysis.batch import run_parallel
+    from quadshake_cli.process_pool import run_parallel
 
     calls = []
     tasks = [functools.partial(pow, 3, k) for k in range(5)] + [os.getpid]
