@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 MODELS = ("linear", "ideal_point", "ideal_point_lead")
@@ -13,9 +14,55 @@ QUERIES = ("random", "information_gain")
 SAMPLERS = ("resample_move", "single_chain")
 
 
+#: (lowest, highest) of each numeric setting; samples, burnin and thin are counts (integers)
+NUMBER_BOUNDS = {
+    "beta": (0.0, 1000.0),  # > 0
+    "samples": (1, 100_000),
+    "burnin": (0, 1_000_000),
+    "thin": (1, 10_000),
+    "proposal_std": (0.0, 10.0),  # > 0
+}
+COUNTS = ("samples", "burnin", "thin")
+CHOICES = {
+    "model": MODELS,
+    "equal_answers": EQUAL_ANSWERS,
+    "optimum": OPTIMA,
+    "query": QUERIES,
+    "sampler": SAMPLERS,
+}
+
+
+class LearnerSettingError(ValueError):
+    """One invalid setting: key (a field of LearnerSettings), the value found, what was expected.
+
+    The protocol loader turns it into its one-line message at the setting's place in the file."""
+
+    def __init__(self, key: str, value: object, expected: str) -> None:
+        self.key, self.value, self.expected = key, value, expected
+        super().__init__(f"learner.{key} = {value!r}, expected {expected}")
+
+
 def _canonical(value: object) -> object:
     """'ideal-point' and 'ideal_point' name the same thing (the CLI spells flags with hyphens)."""
     return value.strip().lower().replace("-", "_") if isinstance(value, str) else value
+
+
+def _number(key: str, value: object) -> float | int:
+    """The setting as a float (an int for the counts), or LearnerSettingError."""
+    low, high = NUMBER_BOUNDS[key]
+    count = key in COUNTS
+    kind = "an integer" if count else "a number"
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise LearnerSettingError(key, value, kind)
+    if not math.isfinite(value) or (count and not float(value).is_integer()):
+        raise LearnerSettingError(key, value, f"a finite {kind[2:] if count else 'number'}")
+    if not count and value <= low:
+        raise LearnerSettingError(key, value, f"{kind} greater than {low:g}")
+    if count and value < low:
+        raise LearnerSettingError(key, value, f"{kind} of at least {low:g}")
+    if value > high:
+        raise LearnerSettingError(key, value, f"{kind} of at most {high:g}")
+    return int(value) if count else float(value)
 
 
 @dataclass(frozen=True)
@@ -49,31 +96,19 @@ class LearnerSettings:
     sampler: str = "resample_move"
 
     def __post_init__(self) -> None:
-        for name, allowed in (
-            ("model", MODELS),
-            ("equal_answers", EQUAL_ANSWERS),
-            ("optimum", OPTIMA),
-            ("query", QUERIES),
-            ("sampler", SAMPLERS),
-        ):
+        """Every setting checked here, once (the protocol loader relies on it); raises
+        LearnerSettingError naming the first invalid one."""
+        for name, allowed in CHOICES.items():
             value = _canonical(getattr(self, name))
             if value not in allowed:
-                raise ValueError(
-                    f"learner.{name} = {getattr(self, name)!r}, expected one of {', '.join(allowed)}"
-                )
+                raise LearnerSettingError(name, getattr(self, name), "one of " + ", ".join(allowed))
             object.__setattr__(self, name, value)
-        if not (isinstance(self.beta, int | float) and self.beta > 0):
-            raise ValueError(f"learner.beta = {self.beta!r}, expected a number > 0")
-        object.__setattr__(self, "beta", float(self.beta))
-        for name, minimum in (("samples", 1), ("burnin", 0), ("thin", 1)):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-                raise ValueError(f"learner.{name} = {value!r}, expected an integer ≥ {minimum}")
-        if not (isinstance(self.proposal_std, int | float) and self.proposal_std > 0):
-            raise ValueError(f"learner.proposal_std = {self.proposal_std!r}, expected a number > 0")
-        object.__setattr__(self, "proposal_std", float(self.proposal_std))
+        for name in NUMBER_BOUNDS:
+            object.__setattr__(self, name, _number(name, getattr(self, name)))
         if self.optimum == "continuous" and self.model not in IDEAL_POINT_MODELS:
-            raise ValueError(
-                "learner.optimum = 'continuous' needs learner.model = 'ideal_point' "
-                "(a linear reward has its maximum on a corner of the ranges)"
+            raise LearnerSettingError(
+                "optimum",
+                self.optimum,
+                "candidates, or model: ideal_point for a continuous optimum "
+                "(a linear reward has its maximum on a corner of the ranges)",
             )

@@ -229,6 +229,26 @@ def _range(section: _Section, name: str, unit: str, low_bound: float) -> Range:
     return Range(low, high)
 
 
+def _learner(section: _Section, query: Any) -> tuple[dict[str, Any], str]:
+    """The ``learner:`` section and ``training.query``, checked by learning.LearnerSettings (the
+    one place their rules live; its error becomes the protocol's one line at the key's place in
+    the file): (the learner section's settings, the query)."""
+    from dataclasses import asdict, fields
+
+    from quadshake_cli.learning.settings import LearnerSettingError, LearnerSettings
+
+    given = {
+        f.name: section.raw(f.name, f.default) for f in fields(LearnerSettings) if f.name != "query"
+    }
+    try:
+        settings = LearnerSettings(**given, query=query)
+    except LearnerSettingError as exc:
+        key = "training.query" if exc.key == "query" else section.key(exc.key)
+        raise ProtocolError(section.source, key, _describe(exc.value), exc.expected) from None
+    learner = {name: value for name, value in asdict(settings).items() if name in given}
+    return learner, settings.query
+
+
 def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "") -> Protocol:
     """Validate a parsed YAML mapping (after any ``base:`` merge) and build the Protocol."""
     top = _Section(data, "", source)
@@ -295,7 +315,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
             pairs,
             f"at most {max_pairs}, the number of distinct pairs of {n_candidates} candidates",
         )
-    query = train.choice("query", ("random", "information_gain"), "random")
+    query = train.raw("query", "random")  # checked with the learner's settings
     counterbalance = train.boolean("counterbalance", True)
     train.finish()
 
@@ -371,21 +391,7 @@ def protocol_from_mapping(data: Any, source: str = "<memory>", sha256: str = "")
     gr.finish()
 
     le = top.section("learner")
-    learner = {
-        "model": le.choice("model", ("linear", "ideal_point", "ideal_point_lead"), "linear"),
-        "beta": le.number("beta", 1.0, positive=True, high=1000),
-        "samples": le.number("samples", 100, integer=True, low=1, high=100_000),
-        "burnin": le.number("burnin", 200, integer=True, low=0, high=1_000_000),
-        "thin": le.number("thin", 20, integer=True, low=1, high=10_000),
-        "proposal_std": le.number("proposal_std", 0.05, positive=True, high=10),
-        "equal_answers": le.choice("equal_answers", ("ignore", "weak"), "ignore"),
-        "optimum": le.choice("optimum", ("candidates", "continuous"), "candidates"),
-        "sampler": le.choice("sampler", ("resample_move", "single_chain"), "resample_move"),
-    }
-    if learner["optimum"] == "continuous" and learner["model"] == "linear":
-        raise le.fail(
-            "optimum", "continuous", "candidates, or model: ideal_point for a continuous optimum"
-        )
+    learner, query = _learner(le, query)
     le.finish()
     top.finish()
 

@@ -140,3 +140,25 @@ def test_the_mapping_round_trips_through_a_snapshot():
     p = load_protocol("chappuis2024")
     again = protocol_from_mapping(yaml.safe_load(yaml.safe_dump(p.mapping)), source="snapshot")
     assert again == p.with_overrides(source="snapshot", sha256="")
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "key"),
+    [
+        (("learner", "beta"), 5000, "learner.beta"),
+        (("learner", "thin"), 2.5, "learner.thin"),
+        (("learner", "model"), "gp", "learner.model"),
+        (("training", "query"), "volume", "training.query"),
+    ],
+)
+def test_learner_errors_are_the_settings_own_rule_at_the_files_key(tmp_path, path, value, key):
+    # one rule: the protocol says at its key exactly what LearnerSettings expects
+    from quadshake_cli.learning.settings import LearnerSettingError, LearnerSettings
+
+    with pytest.raises(LearnerSettingError) as rule:
+        LearnerSettings(**{path[1]: value})
+    file = tmp_path / "broken.yaml"
+    file.write_text(yaml.safe_dump(broken(path, value)))
+    with pytest.raises(ProtocolError) as info:
+        load_protocol(file)
+    assert (info.value.key, info.value.expected) == (key, rule.value.expected)
