@@ -11,7 +11,7 @@ import signal
 import sys
 
 from quadshake_cli.cli.environment import Environment
-from quadshake_cli.cli.exit_codes import ExitCode
+from quadshake_cli.cli.exit_codes import ExitCode, exit_code_of
 
 
 class Terminated(KeyboardInterrupt):
@@ -36,47 +36,33 @@ def install_signal_handlers() -> None:
 
 
 def classify(exc: BaseException) -> tuple[ExitCode, str]:
-    """The exit status and the one-line message for an exception raised by a command."""
+    """The exit status (cli/exit_codes.py's mapping) and the one-line message for an exception
+    raised by a command."""
     from quadshake_cli.handshake.params import ParameterError
-    from quadshake_cli.study.errors import (
-        InterruptedSession,
-        SessionExists,
-        StudyError,
-    )
-    from quadshake_cli.study.protocol import ProtocolError
 
-    if isinstance(exc, ParameterError):
-        return ExitCode.USAGE, f"refused: {exc}"
-    if isinstance(exc, ProtocolError):
-        return ExitCode.INVALID_CONFIG, str(exc)
-    if isinstance(exc, SessionExists):
-        return ExitCode.SESSION_EXISTS, str(exc)
-    if isinstance(exc, InterruptedSession):
-        return ExitCode.INTERRUPTED, str(exc)
-    if isinstance(exc, StudyError):
-        return exc.exit_code, str(exc)
-    from quadshake_cli.hal.go1.settings import ConfigError
-    from quadshake_cli.hal.robot import BackendUnavailable, GraspTimeout, RobotFault
-
-    if isinstance(exc, BackendUnavailable):
-        return ExitCode.BACKEND_UNAVAILABLE, str(exc)
-    if isinstance(exc, ConfigError):
-        return ExitCode.INVALID_CONFIG, str(exc)
-    if isinstance(exc, RobotFault | GraspTimeout):
-        return ExitCode.ERROR, str(exc)
-    return (
-        ExitCode.ERROR,
-        f"internal error: {type(exc).__name__}: {exc} (run with --debug for details)",
-    )
+    code = exit_code_of(exc)
+    if code is None:
+        return (
+            ExitCode.ERROR,
+            f"internal error: {type(exc).__name__}: {exc} (run with --debug for details)",
+        )
+    return code, f"refused: {exc}" if isinstance(exc, ParameterError) else str(exc)
 
 
-def _click_exceptions():
-    """Click's exception module: vendored inside newer Typer releases, a dependency of older ones."""
-    try:
-        from typer._click import exceptions
-    except ImportError:  # typer < 0.29 depends on click
-        from click import exceptions
-    return exceptions
+def _command_line_error(exc, env: Environment, err) -> int:
+    """A refused command line (Typer's UsageError, BadParameter, …), a bare command's help, or
+    another Typer error; exc: a typer.TyperException (Typer's public base of all of them)."""
+    ctx = getattr(exc, "ctx", None)
+    if ctx is not None and exc.format_message() == ctx.get_help():
+        # a bare `quadshake` or `quadshake session` (NoArgsIsHelpError): the help, exit 0
+        print(exc.format_message(), file=env.stdout or sys.stdout)
+        return ExitCode.OK
+    if exc.exit_code == ExitCode.USAGE:  # one line, like every other expected error
+        command = ctx.command_path if ctx is not None else "quadshake"
+        print(f"quadshake: {exc.format_message()} (see '{command} --help')", file=err)
+        return ExitCode.USAGE
+    exc.show(file=err)
+    return ExitCode.ERROR
 
 
 def run(argv: list[str], env: Environment) -> int:
@@ -85,32 +71,20 @@ def run(argv: list[str], env: Environment) -> int:
 
     from quadshake_cli.cli.app import app
 
-    click_exc = _click_exceptions()
-    exits = (typer.Exit, getattr(click_exc, "Exit", typer.Exit))
-    aborts = (typer.Abort, getattr(click_exc, "Abort", typer.Abort), KeyboardInterrupt)
-    no_args_help = getattr(click_exc, "NoArgsIsHelpError", ())
     err = env.stderr or sys.stderr
     try:
         result = app(args=argv, prog_name="quadshake", obj=env, standalone_mode=False)
-    except exits as exc:
+    except typer.Exit as exc:
         return int(exc.exit_code)
-    except aborts as exc:
+    except (typer.Abort, KeyboardInterrupt) as exc:
         terminated = _termination(exc)
         if terminated is not None:
             print(f"quadshake: interrupted ({terminated.args[0]})", file=err)
             return ExitCode.TERMINATED if terminated.signum == signal.SIGTERM else ExitCode.HANGUP
         print("quadshake: interrupted", file=err)
         return ExitCode.INTERRUPTED
-    except no_args_help as exc:  # a bare `quadshake` or `quadshake session`: the help, exit 0
-        print(exc.format_message(), file=env.stdout or sys.stdout)
-        return ExitCode.OK
-    except click_exc.UsageError as exc:  # one line, like every other expected error
-        command = exc.ctx.command_path if exc.ctx is not None else "quadshake"
-        print(f"quadshake: {exc.format_message()} (see '{command} --help')", file=err)
-        return ExitCode.USAGE
-    except click_exc.ClickException as exc:
-        exc.show(file=err)
-        return ExitCode.ERROR
+    except typer.TyperException as exc:
+        return _command_line_error(exc, env, err)
     except Exception as exc:
         if env.debug:
             raise

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 from session_process import OPERATOR, session_argv
 
+from quadshake_cli.cli.exit_codes import exit_code_of
 from quadshake_cli.study.errors import ResourceLocked
 from quadshake_cli.study.lock import (
     ExclusiveLock,
@@ -44,7 +45,7 @@ def test_a_second_holder_is_refused_naming_the_first_pid_and_start(tmp_path: Pat
             ExclusiveLock(path, "subject 07").acquire()
         message = str(refused.value)
         assert f"process {proc.pid} (started {process_start(proc.pid)})" in message
-        assert "\n" not in message and refused.value.exit_code == 5
+        assert "\n" not in message and exit_code_of(refused.value) == 5
     finally:
         proc.kill()
         proc.wait()
