@@ -31,7 +31,7 @@ from quadshake_cli.learning import (
     optimum,
     pair_diversity,
 )
-from quadshake_cli.learning.simulate import paper_candidates, run_training
+from quadshake_cli.learning.training_loop import paper_candidates, run_training
 from quadshake_cli.learning.user_model import Answer, AnswerArrays
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
@@ -260,11 +260,11 @@ def _oracle_wins(user, protocol) -> float:
 
 def in_silico(n: int) -> str:
     """Whole virtual sessions through the study's session runner without physics
-    (study.simulate.run_virtual_subject): the protocol's candidates, query selection, optimum,
+    (study.insilico.run_virtual_subject): the protocol's candidates, query selection, optimum,
     validation pairs and rating, for each learner variant, on the same virtual subjects."""
+    from quadshake_cli.study.insilico import run_virtual_subject
     from quadshake_cli.study.protocol import load_protocol
     from quadshake_cli.study.responders import VirtualSubject
-    from quadshake_cli.study.simulate import run_virtual_subject
 
     base = load_protocol("chappuis2024")
     rows = []

@@ -22,9 +22,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from quadshake_cli.study.cohort import load_cohort
+from quadshake_cli.study.insilico import make_tasks, run_study
 from quadshake_cli.study.protocol import load_protocol
-from quadshake_cli.study.simulate import make_tasks, run_study
+from quadshake_cli.study.virtual_cohort import load_cohort
 
 ROOT = Path(__file__).resolve().parents[1]
 

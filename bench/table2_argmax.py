@@ -116,7 +116,7 @@ def learnt_cohorts(n_cohorts: int, seed: int):
     stds of the active optima alone, and the share of passive optima."""
     from quadshake_cli.handshake.params import ParameterRanges
     from quadshake_cli.learning import LearnerSettings, SimulatedUser, make_belief, optimum
-    from quadshake_cli.learning.simulate import paper_candidates, run_training
+    from quadshake_cli.learning.training_loop import paper_candidates, run_training
 
     ranges = ParameterRanges()
     settings = LearnerSettings()

@@ -5,7 +5,6 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from quadshake_cli.analysis.cohort import metrics_by_category, optimized_parameters
 from quadshake_cli.analysis.correlation import correlation_table
 from quadshake_cli.analysis.exclusions import (
     ExclusionRule,
@@ -13,12 +12,13 @@ from quadshake_cli.analysis.exclusions import (
     exclusions_table,
     find_exclusions,
 )
+from quadshake_cli.analysis.group_tables import metrics_by_category, optimized_parameters
 from quadshake_cli.analysis.mixed import mixed_model_table
 from quadshake_cli.analysis.passive import passive_table
 from quadshake_cli.analysis.per_subject import per_subject_table
-from quadshake_cli.analysis.render import to_latex, to_markdown
 from quadshake_cli.analysis.satisfaction import satisfaction_table
 from quadshake_cli.analysis.table import Table
+from quadshake_cli.analysis.table_format import to_latex, to_markdown
 from quadshake_cli.analysis.torque import torque_table
 from quadshake_cli.analysis.validation import win_rate_table
 from quadshake_cli.analysis.within_subject import within_subject_table

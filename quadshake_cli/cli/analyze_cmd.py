@@ -13,7 +13,7 @@ def rich_table(table, width: int | None = None):
     """An analysis Table (title, columns, rows of strings) as a Rich table that cuts no value:
     cells fold; narrower than 100 columns, a table of more than 5 columns prints one block per
     row. Units in brackets ("Amplitude [cm]") are printed as they are."""
-    from quadshake_cli.cli.render import fitted_table
+    from quadshake_cli.cli.console_tables import fitted_table
 
     rows = [dict(zip(table.columns, row, strict=True)) for row in table.rows]
     return fitted_table(table.title, rows, width, narrow_columns=5)

@@ -28,7 +28,7 @@ def list_cmd(ctx: typer.Context) -> None:
             table.add_row(p.name, str(p.training_pairs), p.query, p.learner["model"], path.name)
         except ProtocolError as exc:
             table.add_row(path.stem, "—", "—", "—", f"invalid: {exc.key}")
-    from quadshake_cli.cli.render import uncut
+    from quadshake_cli.cli.console_tables import uncut
 
     env_of(ctx).out().print(uncut(table))
 
@@ -41,7 +41,7 @@ def show(
     ),
 ) -> None:
     """Show a protocol's settings as a table."""
-    from quadshake_cli.cli.render import protocol_table
+    from quadshake_cli.cli.console_tables import protocol_table
     from quadshake_cli.study.protocol import load_protocol
 
     env_of(ctx).out().print(protocol_table(load_protocol(protocol)))

@@ -102,7 +102,7 @@ def try_cmd(
             "virtual hand",
             f"prefers {hand.amplitude_cm:.1f} cm at {hand.preferred_frequency_hz:.2f} Hz",
         )
-    from quadshake_cli.cli.render import uncut
+    from quadshake_cli.cli.console_tables import uncut
 
     env.out().print(uncut(table))
 
@@ -314,7 +314,7 @@ def check_cmd(
             f"{j.temperature_c}",
         )  # fmt: skip
     console = env.out()
-    from quadshake_cli.cli.render import uncut
+    from quadshake_cli.cli.console_tables import uncut
 
     console.print(uncut(table))
     console.print(uncut(joints))

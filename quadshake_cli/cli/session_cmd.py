@@ -333,7 +333,7 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
             "yes" if s["pilot"] else "no",
             answers,
         )
-    from quadshake_cli.cli.render import uncut
+    from quadshake_cli.cli.console_tables import uncut
 
     env.out().print(uncut(table))
 
@@ -346,7 +346,7 @@ def show(
     sessions_dir: Path = SESSIONS_DIR,
 ) -> None:
     """One session: trials, answers, belief, optimum, rating."""
-    from quadshake_cli.cli.render import session_tables
+    from quadshake_cli.cli.console_tables import session_tables
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.truth import session_truth
 

@@ -61,7 +61,7 @@ def run_study(
         TimeRemainingColumn,
     )
 
-    from quadshake_cli.study import simulate as study
+    from quadshake_cli.study import insilico as study
 
     if physics not in study.PHYSICS_BACKENDS:
         raise typer.BadParameter(
@@ -114,8 +114,8 @@ def simulate(
     if ctx.invoked_subcommand is not None:
         return
     from quadshake_cli.cli.analyze_cmd import analyze_folder
-    from quadshake_cli.study.cohort import load_cohort
     from quadshake_cli.study.protocol import load_protocol
+    from quadshake_cli.study.virtual_cohort import load_cohort
 
     env = env_of(ctx)
     p, c = load_protocol(protocol), load_cohort(cohort)
@@ -148,9 +148,9 @@ def compare(
     subject: paired differences with 95 % intervals, who did better, and whether it is resolved."""
     from quadshake_cli.cli.analyze_cmd import rich_table
     from quadshake_cli.study import compare as cmp
-    from quadshake_cli.study.cohort import load_cohort
+    from quadshake_cli.study.insilico import study_figures
     from quadshake_cli.study.protocol import load_protocol
-    from quadshake_cli.study.simulate import study_figures
+    from quadshake_cli.study.virtual_cohort import load_cohort
 
     if len(protocols) < 2:
         raise typer.BadParameter("give at least two protocols to compare", param_hint="PROTOCOLS")
@@ -189,7 +189,7 @@ def compare(
 
 def _write_tables(folder: Path, stem: str, tables: list) -> list[Path]:
     """stem.md and stem.tex in folder: the tables with their notes."""
-    from quadshake_cli.analysis.render import to_latex, to_markdown
+    from quadshake_cli.analysis.table_format import to_latex, to_markdown
     from quadshake_cli.study.records import atomic_write_text
 
     folder.mkdir(parents=True, exist_ok=True)

@@ -4,7 +4,7 @@ Per protocol: means with 95 % bootstrap intervals over subjects (`summarize`). B
 paired differences on the same people (`paired_differences`) — the mean and 95 % interval of the
 per-subject difference, the share of subjects for whom each protocol did better, whether the
 interval excludes 0 (resolved) and, when it does not, how many subjects would resolve a difference
-of the size seen. Tables come as `analysis.table.Table` (Markdown and LaTeX by analysis.render).
+of the size seen. Tables come as `analysis.table.Table` (Markdown and LaTeX by analysis.table_format).
 """
 
 from __future__ import annotations

@@ -309,7 +309,7 @@ class VirtualSubject:
 
     @classmethod
     def from_description(cls, seed: int, description: dict, ranges: ParameterRanges):
-        """A subject drawn from a cohort (see study.cohort.Cohort.draw)."""
+        """A subject drawn from a cohort (see study.virtual_cohort.Cohort.draw)."""
         from dataclasses import replace
 
         from quadshake_cli.hal.sim.hand import HandParams

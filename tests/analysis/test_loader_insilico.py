@@ -19,9 +19,9 @@ TINY = Path(__file__).resolve().parents[1] / "data" / "tiny.yaml"
 @pytest.fixture(scope="module")
 def mixed(tmp_path_factory):
     """3 physics-free subjects (the study runner on InstantRobot) beside 2 toy subjects with CSVs."""
-    from quadshake_cli.study.cohort import load_cohort
+    from quadshake_cli.study.insilico import make_tasks, run_study
     from quadshake_cli.study.protocol import load_protocol
-    from quadshake_cli.study.simulate import make_tasks, run_study
+    from quadshake_cli.study.virtual_cohort import load_cohort
 
     root = tmp_path_factory.mktemp("mixed") / "sessions"
     write_synthetic_study(root, 2, np.random.default_rng(0), training_pairs=2, validation_pairs=2)

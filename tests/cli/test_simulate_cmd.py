@@ -162,9 +162,9 @@ def test_an_unreachable_scheduler_is_refused_in_one_line(cli, tmp_path: Path, mo
     pytest.importorskip("dask.distributed", reason="the cluster extra is not installed")
     import socket
 
-    from quadshake_cli.study import simulate
+    from quadshake_cli.study import insilico
 
-    monkeypatch.setattr(simulate, "CONNECT_TIMEOUT_S", 2.0)
+    monkeypatch.setattr(insilico, "CONNECT_TIMEOUT_S", 2.0)
     with socket.socket() as s:  # a port on 127.0.0.1 nothing listens on
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]

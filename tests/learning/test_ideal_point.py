@@ -3,8 +3,8 @@ import pytest
 
 from quadshake_cli.learning.features import features
 from quadshake_cli.learning.ideal_point import IdealPointBelief
-from quadshake_cli.learning.simulate import paper_candidates, run_training
 from quadshake_cli.learning.simulated_user import SimulatedUser
+from quadshake_cli.learning.training_loop import paper_candidates, run_training
 from quadshake_cli.learning.user_model import Answer
 
 

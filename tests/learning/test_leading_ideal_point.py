@@ -9,7 +9,7 @@ from quadshake_cli.learning.features import features
 from quadshake_cli.learning.ideal_point import IdealPointBelief
 from quadshake_cli.learning.optimum import maximize_separable_quadratic
 from quadshake_cli.learning.settings import LearnerSettings
-from quadshake_cli.learning.simulate import paper_candidates, run_training
+from quadshake_cli.learning.training_loop import paper_candidates, run_training
 from quadshake_cli.learning.user_model import Answer, AnswerArrays
 
 

@@ -6,8 +6,8 @@ from quadshake_cli.learning.features import features, parameters
 from quadshake_cli.learning.ideal_point import IdealPointBelief
 from quadshake_cli.learning.linear import LinearBelief
 from quadshake_cli.learning.optimum import active_box, maximize_separable_quadratic, optimum
-from quadshake_cli.learning.simulate import paper_candidates, run_training
 from quadshake_cli.learning.simulated_user import SimulatedUser
+from quadshake_cli.learning.training_loop import paper_candidates, run_training
 
 
 def test_linear_candidates_optimum_is_the_truly_best_candidate(ranges, linear_answers):

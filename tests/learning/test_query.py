@@ -11,8 +11,8 @@ from quadshake_cli.learning.query import (
     select_query,
     unasked_pairs,
 )
-from quadshake_cli.learning.simulate import paper_candidates
 from quadshake_cli.learning.simulated_user import SimulatedUser
+from quadshake_cli.learning.training_loop import paper_candidates
 
 
 @pytest.mark.parametrize("strategy", ["information_gain", "random"])

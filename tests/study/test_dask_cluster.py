@@ -15,10 +15,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from quadshake_cli.study.cohort import load_cohort
 from quadshake_cli.study.compact import read_study_file
+from quadshake_cli.study.insilico import make_tasks, run_study
 from quadshake_cli.study.protocol import load_protocol
-from quadshake_cli.study.simulate import make_tasks, run_study
+from quadshake_cli.study.virtual_cohort import load_cohort
 
 TINY = Path(__file__).resolve().parents[1] / "data" / "tiny.yaml"
 LOOPBACK = "127.0.0.1"

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadshake_cli.analysis.cohort import metrics_by_category, optimized_parameters
+from quadshake_cli.analysis.group_tables import metrics_by_category, optimized_parameters
 
 
 def _cell_mean(cell: str) -> float:

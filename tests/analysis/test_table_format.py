@@ -1,7 +1,7 @@
 from __future__ import annotations
 
-from quadshake_cli.analysis.render import latex_escape, to_latex, to_markdown
 from quadshake_cli.analysis.table import Table
+from quadshake_cli.analysis.table_format import latex_escape, to_latex, to_markdown
 
 TABLE = Table(
     "table9",

@@ -1,8 +1,8 @@
 import numpy as np
 
 from quadshake_cli.learning.linear import LinearBelief
-from quadshake_cli.learning.simulate import paper_candidates, run_training
 from quadshake_cli.learning.simulated_user import SimulatedUser
+from quadshake_cli.learning.training_loop import paper_candidates, run_training
 
 
 def test_paper_candidates(ranges):

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 import yaml
 
-from quadshake_cli.study.cohort import load_cohort
+from quadshake_cli.study.insilico import make_tasks, run_tasks, study_figures
 from quadshake_cli.study.protocol import load_protocol
-from quadshake_cli.study.simulate import make_tasks, run_tasks, study_figures
+from quadshake_cli.study.virtual_cohort import load_cohort
 
 TINY = Path(__file__).resolve().parents[1] / "data" / "tiny.yaml"
 
@@ -101,7 +101,7 @@ def test_each_protocol_on_its_own_has_means_with_intervals():
 
 
 def test_cohort_errors_name_the_key(tmp_path):
-    from quadshake_cli.study.cohort import CohortError
+    from quadshake_cli.study.virtual_cohort import CohortError
 
     data = yaml.safe_load((Path(load_cohort("default").source)).read_text())
     data["groups"]["female"] = 0.9
@@ -119,8 +119,8 @@ def test_cohort_errors_name_the_key(tmp_path):
 
 
 def test_leaders_cohort_draws_people_who_lead_and_the_default_draws_as_before(tmp_path):
-    from quadshake_cli.study.cohort import CohortError
     from quadshake_cli.study.responders import VirtualSubject
+    from quadshake_cli.study.virtual_cohort import CohortError
 
     ranges = load_protocol("chappuis2024").ranges
     default, leaders = load_cohort("default"), load_cohort("leaders")
@@ -161,7 +161,7 @@ def choices_of(summary: dict) -> dict:
 @pytest.mark.slow
 def test_both_physics_give_the_same_answers_plans_optimum_and_rating(protocol, tmp_path):
     from quadshake_cli.study.compact import read_study_file
-    from quadshake_cli.study.simulate import run_study
+    from quadshake_cli.study.insilico import run_study
 
     cohort = load_cohort("default")
     physical = make_tasks(protocol, cohort, 2, seed=11, sessions_dir=tmp_path / "pb")
@@ -195,7 +195,7 @@ def test_both_physics_give_the_same_answers_plans_optimum_and_rating(protocol, t
 
 def test_a_sessions_folder_belongs_to_one_study(protocol, tmp_path):
     from quadshake_cli.study.errors import SessionExists
-    from quadshake_cli.study.simulate import claim_folder, study_manifest
+    from quadshake_cli.study.insilico import claim_folder, study_manifest
 
     cohort = load_cohort("default")
     manifest = study_manifest(protocol, cohort, 3, "none")
@@ -215,7 +215,7 @@ def test_a_sessions_folder_belongs_to_one_study(protocol, tmp_path):
 
 @pytest.mark.slow
 def test_a_subject_killed_before_its_first_event_starts_again_and_is_kept_aside(protocol, tmp_path):
-    from quadshake_cli.study.simulate import run_study
+    from quadshake_cli.study.insilico import run_study
 
     tasks = make_tasks(protocol, load_cohort("default"), 1, seed=6, sessions_dir=tmp_path)
     (tmp_path / "sim001" / "handshakes").mkdir(parents=True)  # kill -9 after mkdir

@@ -3,7 +3,7 @@ picks, a belief learns (tests/learning and bench/bench_learning.py time and chec
 it).
 
 It is not a simulated study: no protocol, no validation pairs, no rating, no records. There is one
-definition of a simulated study — `quadshake_cli.study.simulate`, every virtual subject through the
+definition of a simulated study — `quadshake_cli.study.insilico`, every virtual subject through the
 session runner (`--physics none` or `pybullet`); the validation pairs are the study's
 (`study.candidates.validation_alternatives`), never re-derived here.
 """
