@@ -18,6 +18,7 @@ install: $(STAMP)
 lint: install
 	$(BIN)/ruff check quadshake_cli tests bench
 	$(BIN)/ruff format --check quadshake_cli tests bench
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/test_layers.py  # the import contract (layers)
 
 test: install lint
 	$(BIN)/python -m pytest
