@@ -15,17 +15,11 @@ from quadshake_cli.study.protocol import ProtocolError
 PACKAGE = Path(__file__).resolve().parents[2] / "quadshake_cli"
 
 #: the statuses the errors had as integers on study/errors.py (and main.py's special cases)
-STUDY_ERRORS = {
-    "StudyError": 1,
-    "InvalidSubject": 2,
-    "SessionExists": 5,
-    "ResourceLocked": 5,
-    "SessionNotFound": 1,
-    "ResumeMismatch": 2,
-    "RecordsUnwritable": 1,
-    "CorruptRecords": 1,
-    "MissingAnswer": 1,
-    "InterruptedSession": 130,
+STUDY_ERRORS_BY_STATUS = {
+    1: {"StudyError", "SessionNotFound", "RecordsUnwritable", "CorruptRecords", "MissingAnswer"},
+    2: {"InvalidSubject", "ResumeMismatch"},
+    5: {"SessionExists", "ResourceLocked"},
+    130: {"InterruptedSession"},
 }
 
 
@@ -35,7 +29,10 @@ def test_every_study_error_keeps_its_exit_status() -> None:
         for name, kind in inspect.getmembers(errors, inspect.isclass)
         if issubclass(kind, errors.StudyError)
     }
-    assert found == STUDY_ERRORS
+    by_status: dict[int, set[str]] = {}
+    for name, status in found.items():
+        by_status.setdefault(status, set()).add(name)
+    assert by_status == STUDY_ERRORS_BY_STATUS
 
 
 @pytest.mark.parametrize(
