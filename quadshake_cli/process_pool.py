@@ -45,6 +45,20 @@ def worker_pool(workers: int, preload: Sequence[str] = ()):
     return ProcessPoolExecutor(max_workers=workers, mp_context=context)
 
 
+def warm_up(preload: Sequence[str] = ()) -> None:
+    """Start the fork server now, in the background, so that its imports (preload) overlap with
+    the caller's own work instead of delaying the first worker; nothing to do under spawn."""
+    import multiprocessing
+
+    context = multiprocessing.get_context(start_method())
+    if context.get_start_method() == "forkserver":
+        from multiprocessing import forkserver
+
+        if preload:
+            context.set_forkserver_preload(["__main__", *preload])
+        forkserver.ensure_running()  # returns once the server is spawned, before its imports
+
+
 def _call(task: Callable[[], T]) -> T:
     return task()
 

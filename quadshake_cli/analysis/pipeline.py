@@ -157,8 +157,10 @@ def analyze(
     from quadshake_cli.analysis.loader import load_sessions
     from quadshake_cli.analysis.metrics_cache import CACHE_FILE, MetricsCache
     from quadshake_cli.analysis.report import study_tables, write_tables
-    from quadshake_cli.process_pool import run_parallel
+    from quadshake_cli.process_pool import run_parallel, warm_up
 
+    if workers is None or workers > 1:
+        warm_up(WORKER_PRELOAD)  # the workers' server imports while the sessions are read
     clock = {} if timings is None else timings
     if exclusions is None:
         exclusions = load_exclusion_rules(Path(sessions_dir) / EXCLUSIONS_FILE)
