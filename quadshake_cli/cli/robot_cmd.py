@@ -41,8 +41,6 @@ def try_cmd(
     bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Perform one handshake (with a virtual hand on the simulator) and report what happened."""
-    import numpy as np
-
     from quadshake_cli.analysis.handshake_metrics import handshake_metrics
     from quadshake_cli.handshake.params import Handshake
     from quadshake_cli.study.backends import BackendOptions, robot_factory
@@ -55,7 +53,7 @@ def try_cmd(
     if backend == "sim":
         from quadshake_cli.hal.sim.hand import HandParams
 
-        hand = HandParams.sample(np.random.default_rng([subject_seed, 0x4A1D]))
+        hand = HandParams.of_virtual_subject(subject_seed)
     options = BackendOptions(
         backend, gui, robot_ip, robot_port, hand=hand, seed=subject_seed, bench_config=bench_config
     )
@@ -104,7 +102,7 @@ def try_cmd(
             "virtual hand",
             f"prefers {hand.amplitude_cm:.1f} cm at {hand.preferred_frequency_hz:.2f} Hz",
         )
-    from quadshake_cli.cli.render import uncut
+    from quadshake_cli.cli.console_tables import uncut
 
     env.out().print(uncut(table))
 
@@ -316,7 +314,7 @@ def check_cmd(
             f"{j.temperature_c}",
         )  # fmt: skip
     console = env.out()
-    from quadshake_cli.cli.render import uncut
+    from quadshake_cli.cli.console_tables import uncut
 
     console.print(uncut(table))
     console.print(uncut(joints))

@@ -219,11 +219,9 @@ def start(
     responder = _responder(env, virtual_subject, no_input, p)
     hand = getattr(responder, "hand", None) if backend == "sim" else None
     if backend == "sim" and hand is None:
-        import numpy as np
-
         from quadshake_cli.hal.sim.hand import HandParams
 
-        hand = HandParams.sample(np.random.default_rng([seed, 0x4A1D]))
+        hand = HandParams.of_virtual_subject(seed)
     options = _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_config)
     make_robot = robot_factory(p, options)  # validates the backend before any record is written
     _hold(ctx, env, backend_lock(options))  # one process per robot
@@ -281,11 +279,9 @@ def resume(
     responder = _responder(env, virtual_subject, no_input, p)
     hand = getattr(responder, "hand", None) if backend == "sim" else None
     if backend == "sim" and hand is None:
-        import numpy as np
-
         from quadshake_cli.hal.sim.hand import HandParams
 
-        hand = HandParams.sample(np.random.default_rng([runner.session.seed, 0x4A1D]))
+        hand = HandParams.of_virtual_subject(runner.session.seed)
     runner.responder = responder
     options = _backend_options(
         backend, gui, robot_ip, robot_port, hand, runner.session.seed, bench_config
@@ -337,7 +333,7 @@ def list_cmd(ctx: typer.Context, sessions_dir: Path = SESSIONS_DIR) -> None:
             "yes" if s["pilot"] else "no",
             answers,
         )
-    from quadshake_cli.cli.render import uncut
+    from quadshake_cli.cli.console_tables import uncut
 
     env.out().print(uncut(table))
 
@@ -350,7 +346,7 @@ def show(
     sessions_dir: Path = SESSIONS_DIR,
 ) -> None:
     """One session: trials, answers, belief, optimum, rating."""
-    from quadshake_cli.cli.render import session_tables
+    from quadshake_cli.cli.console_tables import session_tables
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.truth import session_truth
 

@@ -29,7 +29,8 @@ from typing import Any
 
 import numpy as np
 
-SEED_SUBJECT = 0x5C0
+from quadshake_cli.seeds import Purpose, generator
+
 #: --physics → the session backend recorded with the subject
 PHYSICS_BACKENDS = {"none": "instant", "pybullet": "sim"}
 MANIFEST_FILE = "study.json"
@@ -84,7 +85,7 @@ def make_tasks(
     check_physics(physics)
     tasks = []
     for i in range(subjects):
-        rng = np.random.default_rng([seed, SEED_SUBJECT, i])
+        rng = generator(seed, Purpose.STUDY_SUBJECT, i)
         tasks.append(
             SubjectTask(
                 index=i,
@@ -253,11 +254,11 @@ def run_tasks(
         for task in tasks:
             done(run_with_retry(task, run))
     else:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+        from concurrent.futures import as_completed
 
-        ctx = multiprocessing.get_context("spawn")  # no inherited simulator or file state
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        from quadshake_cli.process_pool import worker_pool
+
+        with worker_pool(workers) as pool:  # workers inherit no simulator or file state
             futures = [pool.submit(run_with_retry, task, run) for task in tasks]
             for future in as_completed(futures):
                 done(future.result())
