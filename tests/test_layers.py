@@ -41,10 +41,6 @@ ALLOWED_SIDEWAYS = {("hal/go1", "hal"), ("hal/sim", "hal")}
 #: The test fails when one of them is gone (delete it here, so the list only shrinks) and when a
 #: violation not listed appears.
 KNOWN_VIOLATIONS = {
-    # issue 13 item 1, the records engineer: the CSV columns and state labels move from
-    # hal/recording.py to the bottom-layer records package that hal and analysis both import.
-    ("quadshake_cli/analysis/handshake_metrics.py", "quadshake_cli.hal.recording"),
-    ("quadshake_cli/analysis/synthetic.py", "quadshake_cli.hal.recording"),
     # issue 13 items 2-3, the control-step engineer: robot facts (posture, the robot files) move
     # to the robot model, quaternion math to one place; the emulator (a PyBullet Go1 behind the
     # Go1's wire) also drives the simulator's world and hand.
