@@ -7,7 +7,7 @@
     events.jsonl.torn-<UTC>  a torn last line moved aside (a crash or a full disk mid-write)
     handshakes/<name>.csv    one recording per performed handshake, never overwritten
   insilico.jsonl             physics-free virtual subjects, one summary per line (study.compact)
-  study.json                 the manifest of an in-silico study (study.simulate)
+  study.json                 the manifest of an in-silico study (study.insilico)
   .<subject>.lock            the lock a running session holds (study.lock)
 """
 

@@ -59,10 +59,9 @@ def sim_handshake_csv(tmp_path: Path) -> bytes:
 
 
 def tiny_study(tmp_path: Path, physics: str) -> Path:
-    from quadshake_cli.study.cohort import load_cohort
-    from quadshake_cli.study.simulate import make_tasks, run_study
-
+    from quadshake_cli.study.insilico import make_tasks, run_study
     from quadshake_cli.study.protocol import load_protocol
+    from quadshake_cli.study.virtual_cohort import load_cohort
 
     out = tmp_path / physics
     tasks = make_tasks(load_protocol(TINY), load_cohort("default"), 1, 1, out, physics)
