@@ -160,9 +160,15 @@ def _run(env: Environment, runner, records) -> None:
     )
 
 
-def _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_config=None):
+def _backend_options(
+    backend, gui, robot_ip, robot_port, hand, seed, bench_config=None, subject_dir=None
+):
+    """subject_dir: the subject's records folder; a go1 session writes its raw log of every
+    LowCmd/LowState there (raw/, docs/records.md)."""
+    from quadshake_cli.records.layout import RAW_DIR
     from quadshake_cli.study.backends import BackendOptions
 
+    raw = backend == "go1" and subject_dir is not None
     return BackendOptions(
         backend=backend,
         gui=gui,
@@ -171,6 +177,7 @@ def _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_confi
         hand=hand,
         seed=seed,
         bench_config=bench_config,
+        raw_log_dir=Path(subject_dir) / RAW_DIR if raw else None,
     )
 
 
@@ -222,7 +229,9 @@ def start(
         from quadshake_cli.hal.sim.hand import HandParams
 
         hand = HandParams.of_virtual_subject(seed)
-    options = _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_config)
+    options = _backend_options(
+        backend, gui, robot_ip, robot_port, hand, seed, bench_config, records.path
+    )
     make_robot = robot_factory(p, options)  # validates the backend before any record is written
     _hold(ctx, env, backend_lock(options))  # one process per robot
     metadata = _metadata(env, group, age, operator, consent, no_input, virtual_subject is not None)
@@ -284,7 +293,7 @@ def resume(
         hand = HandParams.of_virtual_subject(runner.session.seed)
     runner.responder = responder
     options = _backend_options(
-        backend, gui, robot_ip, robot_port, hand, runner.session.seed, bench_config
+        backend, gui, robot_ip, robot_port, hand, runner.session.seed, bench_config, records.path
     )
     runner.make_robot = robot_factory(p, options)  # validated before any record is written
     _hold(ctx, env, backend_lock(options))  # one process per robot

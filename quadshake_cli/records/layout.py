@@ -6,6 +6,8 @@
     events.jsonl             the append-only event log: the source of truth
     events.jsonl.torn-<UTC>  a torn last line moved aside (a crash or a full disk mid-write)
     handshakes/<name>.csv    one recording per performed handshake, never overwritten
+    raw/go1-raw-<UTC>.npy    go1 backend: every LowCmd/LowState of the control loop, one file per
+                             connection (hal.go1.rawlog; for bug reports, analyze ignores it)
   insilico.jsonl             physics-free virtual subjects, one summary per line (study.compact)
   study.json                 the manifest of an in-silico study (study.insilico)
   .<subject>.lock            the lock a running session holds (study.lock)
@@ -19,6 +21,7 @@ from typing import Any
 SESSION_FILE = "session.yaml"
 EVENTS_FILE = "events.jsonl"
 HANDSHAKES_DIR = "handshakes"
+RAW_DIR = "raw"
 STUDY_FILE = "insilico.jsonl"
 #: each line of STUDY_FILE: {"format": STUDY_FORMAT, "version": STUDY_FORMAT_VERSION, "subject", "summary"}
 STUDY_FORMAT = "quadshake-insilico"

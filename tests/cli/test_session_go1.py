@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from emulator_process import start_emulator, stop_emulator
+from emulator_process import counters, start_emulator, stop_emulator
 
 from quadshake_cli.hal.go1.settings import BENCH_CONFIG_ENV
 
@@ -86,6 +86,16 @@ def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
         assert np.all(np.abs(frame["tau_calf_nm"].to_numpy()) <= 35.55)
     # the emulator checked every command: none malformed, none beyond the limits
     assert code == 130 and ", 0 rejected, 0 beyond limits," in final
+    # the raw log of the control loop lies beside the recordings, one line of numpy to read
+    (raw_file,) = (tmp_path / "g1" / "raw").glob("go1-raw-*.npy")
+    raw = np.load(raw_file)
+    answered = counters(final)["answered"]
+    assert 0.5 * answered <= int(raw["new_state"].sum()) <= answered  # a row per tick with a state
+    ticks = raw["tick"][raw["new_state"] == 1].astype(np.int64)
+    # the robot's clock in order (it stands still at tick 1 until the first command drives it)
+    assert np.all(np.diff(ticks) >= 0) and ticks[-1] - ticks[0] > 0.5 * len(ticks)
+    shaking_torque = np.abs(raw["cmd_tau"][:, 0:3]).max(axis=0)  # FR (motors 0-2): torque mode
+    assert np.all(shaking_torque > 0.5) and np.all(shaking_torque <= (23.7, 23.7, 35.55))
 
 
 @pytest.mark.slow

@@ -67,7 +67,7 @@ class RawLog:
     def __init__(self, path: Path | str) -> None:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._file = open(self.path, "wb")  # noqa: SIM115 - kept open for the session
+        self._file = open(self.path, "xb")  # noqa: SIM115 - kept open; never overwrites
         self._file.write(_header(0))
         self._file.flush()
         self.rows = 0  # written to the file

@@ -34,6 +34,7 @@ from quadshake_cli.hal.robot import BackendUnavailable, GraspTimeout, RobotFault
 from quadshake_cli.handshake.params import Handshake
 from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
 from quadshake_cli.handshake.state_machine import WAITING
+from quadshake_cli.records.layout import utc_stamp
 
 STAND_RAMP_S = 0.0  # s of Kp/Kd ramp before the first glide (0: the soft start of Safety suffices)
 
@@ -133,8 +134,7 @@ class Go1Robot:
             return
         self.close()
         if self.raw_log_dir is not None:
-            stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
-            self.raw_log_path = self.raw_log_dir / f"go1-raw-{stamp}.npy"
+            self.raw_log_path = self.raw_log_dir / f"go1-raw-{utc_stamp()}.npy"
         config = ControlConfig(
             address=self.address,
             limits=self.limits,
