@@ -186,15 +186,15 @@ class PawBehaviour:
 
     def __call__(self, state: LowState, t_s: float) -> LowCmd:
         n = self.robot_steps(state)
+        m = state.motors
+        sm = self.machine
+        if sm is not None and self.done.is_set():  # every tick, stale state or not
+            return self._between((m[0].q, m[1].q, m[2].q))
         if n == 0 and self._cmd is not None:
             return self._cmd  # no new state: the same command, nothing advances
         n = max(1, n)
-        m = state.motors
         q = (m[0].q, m[1].q, m[2].q)
         dq = (m[0].dq, m[1].dq, m[2].dq)
-        sm = self.machine
-        if sm is not None and self.done.is_set():
-            return self._between(q)
         if sm is None:  # holding the paw at its nominal position (prepare)
             p_d, k, name = self.p_nom, self.controller.waiting_stiffness, WAITING
         else:

@@ -68,3 +68,25 @@ def test_the_handshake_advances_on_robot_time_and_repeats_on_stale_states() -> N
     assert rec.t[-1] == pytest.approx(4 * controller.dt_s)
     moved = paw(replace(state(505), motors=state(505, q=(-0.1, 0.25, -1.9)).motors), 0.003)
     assert moved is not first and moved.motors[0].kp == 0.0  # torque mode, recomputed
+
+
+def test_after_the_handshake_every_tick_holds_the_paw_by_joint_pd() -> None:
+    """Once the handshake is done, the paw is held by the motors' PD on every tick, also on a tick
+    whose state the robot answered twice (its clock and ours beat: ticks advance 0, 2, 0, 2 …).
+
+    Before the fix such a tick repeated the last torque-mode command (kp = 0, the shake's last
+    torque, no feedback): the robot applies the newest command of its period, which under that
+    beat was always the stale one, and the emulated FR leg fell to a joint limit while the
+    session process (slow on a loaded machine) had not yet sent the next handshake."""
+    controller = ControllerSettings()
+    handshake = Handshake(amplitude_cm=5.0, frequency_hz=2.0, stiffness=115.0, duration_s=1.0)
+    sm = HandshakeStateMachine(handshake, P_NOM, controller, GraspSettings(), 0.2)
+    paw = PawBehaviour(controller, P_NOM, PAW_Q * 4, 100.0, 2.0, machine=sm)
+    shaking = paw(state(10), 0.0)
+    assert shaking.motors[0].kp == 0.0  # waiting under the Cartesian PD: torque mode
+    paw.done.set()  # the handshake ended (DONE)
+    ticks = [12, 12, 14, 14, 16, 16, 18]  # a beat: each state is seen twice
+    held = [paw(state(t), 0.001 * i) for i, t in enumerate(ticks)]
+    assert [c.motors[i].kp for c in held for i in range(3)] == [100.0] * (3 * len(ticks))
+    assert [c.motors[i].kd for c in held for i in range(3)] == [2.0] * (3 * len(ticks))
+    assert {c.motors[1].q for c in held} == {PAW_Q[1]}  # where the paw was when it ended
