@@ -98,13 +98,10 @@ def test_session_killed_mid_handshake_the_control_process_damps_and_exits(tmp_pa
     assert counts["rejected"] == 0 and counts["beyond"] == 0
 
 
-class EmulatedLegFolded(Exception):
-    """The emulated FR leg folded to its limit under the virtual hand (PositionProtect): a known
-    fault of the emulator's leg model (issue 11), not of the behaviour under test."""
-
-
-def _stalled_run(tmp_path: Path) -> tuple[str, str, list, dict]:
-    tmp_path.mkdir(parents=True, exist_ok=True)
+@pytest.mark.slow
+def test_a_stalled_session_process_does_not_reach_the_robot(tmp_path) -> None:
+    """SIGSTOP for 1 s while shaking: the control process keeps the handshake going, no damping,
+    the handshake completes with its full shaking time."""
     emu, port, journal = emulator(tmp_path)
     try:
         s = session(port, "--handshakes", "2")
@@ -112,33 +109,12 @@ def _stalled_run(tmp_path: Path) -> tuple[str, str, list, dict]:
         s.send_signal(signal.SIGSTOP)
         time.sleep(1.0)
         s.send_signal(signal.SIGCONT)
-        try:
-            first = wait_line(s, "done")
-            second = wait_line(s, "done")
-        except pytest.fail.Exception as exc:
-            if "within 0.087 rad of its limits" in str(exc):
-                raise EmulatedLegFolded(str(exc)[-300:]) from None
-            raise
+        first = wait_line(s, "done")
+        second = wait_line(s, "done")
         assert s.wait(30) == 0
     finally:
         code, final = stop_emulator(emu)
-    return first, second, read_journal(journal), counters(final)
-
-
-@pytest.mark.slow
-def test_a_stalled_session_process_does_not_reach_the_robot(tmp_path) -> None:
-    """SIGSTOP for 1 s while shaking: the control process keeps the handshake going, no damping,
-    the handshake completes with its full shaking time.
-
-    The emulated leg sometimes folds under the virtual hand (PositionProtect, issue 11, seen once
-    in a quiet full run): that run is repeated once, with a warning; any other fault fails."""
-    try:
-        first, second, entries, final = _stalled_run(tmp_path / "1")
-    except EmulatedLegFolded as exc:
-        import warnings
-
-        warnings.warn(f"emulated leg folded, run repeated: {exc}", stacklevel=1)
-        first, second, entries, final = _stalled_run(tmp_path / "2")
+    entries, final = read_journal(journal), counters(final)
     for line in (first, second):
         _, shaking_s, fault = line.split(maxsplit=2)
         assert float(shaking_s) == pytest.approx(1.0, abs=0.002) and fault == "None"
