@@ -322,7 +322,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     number, repeat = (500, 3) if args.quick else (5000, 7)
 
-    cmd, state, limits = typical_cmd(), typical_state(), SafetyLimits()
+    cmd, state, limits = typical_cmd(), typical_state(), SafetyLimits.go1()
     cmd_bytes, state_bytes = encode_low_cmd(cmd), encode_low_state(state)
     _ = limits.per_motor
 

@@ -139,7 +139,7 @@ def posture(count: int, seed: int) -> dict[str, float]:
         roll_dev = float(np.max(np.abs(rec.pitch - pitch0)))
         tilt = max(tilt, roll_dev)
         origin, quat = robot.world.trunk_pose()
-        from quadshake_cli.hal.sim.world import roll_pitch
+        from quadshake_cli.handshake.rotation import roll_pitch
 
         r, p = roll_pitch(quat)
         tilt = max(tilt, abs(r - roll0), abs(p - pitch0))

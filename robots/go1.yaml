@@ -1,5 +1,7 @@
-# Unitree Go1 settings used by both backends. Numbers from docs/specs/go1-model.md, which quotes
-# unitreerobotics/unitree_ros (BSD-3-Clause) and unitree_legged_sdk go1_const.h (BSD-3-Clause).
+# Unitree Go1 settings used by both backends, read once by quadshake_cli/robot_model.py (every key
+# of kinematics:, limits: and poses: is required: there are no defaults in the code). Numbers from
+# docs/specs/go1-model.md, which quotes unitreerobotics/unitree_ros (BSD-3-Clause) and
+# unitree_legged_sdk go1_const.h (BSD-3-Clause).
 name: go1
 urdf: go1.urdf
 
@@ -8,6 +10,7 @@ kinematics:
   thigh_m: 0.213              # m, l2
   calf_m: 0.213               # m, l3
   hip_origin_m: [0.1881, 0.04675, 0.0]   # m, |x|, |y|, z of the hip-roll joints in the trunk frame
+  foot_radius_m: 0.02         # m, the foot sphere (go1.urdf's *_foot collision)
 
 limits:
   # SDK Safety limits (rad), per joint (hip, thigh, calf); right-leg hips mirror, same values.
@@ -64,7 +67,7 @@ bench_bounds:
   soft_start_s: [0.0, 2.0]            # s
 
 poses:
-  # The sitting pose is designed by inverse kinematics on a chosen base pose (hal/sim/posture.py), after the
+  # The sitting pose is designed by inverse kinematics on a chosen base pose (handshake/poses.py), after the
   # pose that a probe of PyBullet's A1 found stable (docs/specs/pybullet-notes.md, "sit30"): the rump rests
   # on both rear thighs, the front-left foot is down near the midline, the FR paw is raised.
   stand:

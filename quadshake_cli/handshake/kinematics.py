@@ -3,6 +3,7 @@
 Leg frame: origin at the hip-roll (abduction) joint, axes parallel to the trunk (x forward, y left,
 z up). Joint order (hip, thigh, calf), radians. Side sign: −1 for right legs (FR, RR), +1 for left.
 The scalar functions use plain floats (the 1 kHz loop calls them); ``*_batch`` variants take arrays.
+The lengths are robots/go1.yaml's (quadshake_cli/robot_model.py), never written here.
 """
 
 from __future__ import annotations
@@ -11,17 +12,18 @@ import math
 
 import numpy as np
 
-HIP_OFFSET_M = 0.08  # l1, hip → thigh lateral offset
-THIGH_M = 0.213  # l2
-CALF_M = 0.213  # l3
-#: Hip-roll joint origins in the trunk frame, m: (f·0.1881, s·0.04675, 0).
-HIP_ORIGIN_M = {
-    "FR": (0.1881, -0.04675, 0.0),
-    "FL": (0.1881, 0.04675, 0.0),
-    "RR": (-0.1881, -0.04675, 0.0),
-    "RL": (-0.1881, 0.04675, 0.0),
-}
-SIDE = {"FR": -1.0, "FL": 1.0, "RR": -1.0, "RL": 1.0}
+from quadshake_cli.robot_model import SIDE as SIDE  # re-exported: each leg's side sign
+from quadshake_cli.robot_model import go1_model
+
+# The Go1's leg, from robots/go1.yaml ``kinematics:`` (read once; module constants because the
+# 1 kHz loop calls the scalar functions below).
+_LEG = go1_model().kinematics
+HIP_OFFSET_M = _LEG.hip_offset_m  # l1, hip → thigh lateral offset
+THIGH_M = _LEG.thigh_m  # l2
+CALF_M = _LEG.calf_m  # l3
+FOOT_RADIUS_M = _LEG.foot_radius_m  # the foot sphere, its centre is the "foot" below
+#: Hip-roll joint origins in the trunk frame, m: (f·|x|, s·|y|, z) per leg.
+HIP_ORIGIN_M = dict(_LEG.hip_origin_m)
 
 Vec3 = tuple[float, float, float]
 Mat3 = tuple[Vec3, Vec3, Vec3]

@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-#: Go1 motor torque limits (hip, thigh, calf), N·m (docs/specs/go1-model.md §4).
-GO1_TORQUE_LIMITS_NM: tuple[float, float, float] = (23.7, 23.7, 35.55)
+from quadshake_cli.robot_model import go1_model
+
+
+def _go1_torque_limits_nm() -> tuple[float, float, float]:
+    """The Go1's motor torque limits (hip, thigh, calf), N·m: robots/go1.yaml ``limits.torque_nm``."""
+    return go1_model().limits.torque_nm
 
 
 @dataclass(frozen=True)
@@ -22,7 +26,7 @@ class ControllerSettings:
     kd_ratio: float = 0.02
     kd_joint: float = 0.8
     waiting_stiffness: float = 200.0
-    torque_limits_nm: tuple[float, float, float] = GO1_TORQUE_LIMITS_NM
+    torque_limits_nm: tuple[float, float, float] = field(default_factory=_go1_torque_limits_nm)
     max_stiffness: float = float("inf")
 
     @property

@@ -160,7 +160,7 @@ def run_check(
     answers."""
     if not seconds > 0:
         raise ValueError(f"check duration {seconds} s must be > 0")
-    limits = limits or SafetyLimits()
+    limits = limits or SafetyLimits.go1()
     th = thresholds or CheckThresholds()
     try:
         link = UdpLink(address, local_port, local_host, encrypt_crc)

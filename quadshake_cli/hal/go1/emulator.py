@@ -46,11 +46,12 @@ from quadshake_cli.hal.go1.wire import (
     decode_low_cmd,
     encode_low_state,
 )
+from quadshake_cli.robot_model import go1_model
 from quadshake_cli.seeds import EmulatorPurpose, generator
 
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8007
-MOTOR_TORQUE_NM: tuple[float, ...] = (23.7, 23.7, 35.55) * 4
+MOTOR_TORQUE_NM: tuple[float, ...] = go1_model().limits.torque_per_motor_nm  # robots/go1.yaml
 EMULATOR_PRIORITY = 40  # SCHED_FIFO priority the emulator asks for (the control process: 50)
 # reflected rotor inertia I·N² per joint (hip, thigh, calf), kg·m²: docs/specs/go1-model.md §4
 ROTOR_INERTIA_KGM2: tuple[float, float, float] = (0.0045, 0.0045, 0.0101)
@@ -210,7 +211,7 @@ class Go1Emulator:
         self.realtime = ""  # what real-time scheduling the serving process got (run_emulator)
         self.faults = faults or Faults()
         self.rng = rng if rng is not None else np.random.default_rng(0)
-        self.limits = limits or SafetyLimits()
+        self.limits = limits or SafetyLimits.go1()
         self.accept_encrypted_crc = accept_encrypted_crc
         self.stats = EmulatorStats()
         self.last_cmd: LowCmd | None = None
@@ -464,12 +465,13 @@ class PyBulletPlant:
         motor: MotorModel | None = None,
         rotor_inertia_kgm2: Sequence[float] | None = ROTOR_INERTIA_KGM2,
     ) -> None:
-        from quadshake_cli.hal.sim.posture import PoseSettings, design, stand_up
-        from quadshake_cli.hal.sim.world import SimWorld, robots_dir
+        from quadshake_cli.hal.sim.posture import stand_up
+        from quadshake_cli.hal.sim.world import SimWorld
+        from quadshake_cli.handshake.poses import design
 
         self.world = SimWorld(gui=gui, dt_s=dt_s)
         self.dt_s = dt_s
-        self.pose_settings = poses or PoseSettings.from_yaml(robots_dir() / "go1.yaml")
+        self.pose_settings = poses or go1_model().poses
         self.poses = design(self.pose_settings)
         if rotor_inertia_kgm2 is not None:
             self._add_rotor_inertia(rotor_inertia_kgm2)
@@ -520,7 +522,7 @@ class PyBulletPlant:
         pos, orn = pb.getLinkState(
             w.robot, self._calf, computeForwardKinematics=1, physicsClientId=w.cid
         )[4:6]
-        from quadshake_cli.hal.sim.world import quat_to_matrix
+        from quadshake_cli.handshake.rotation import quat_to_matrix
 
         r = quat_to_matrix(orn)
         return (pos[0] - 0.213 * r[0][2], pos[1] - 0.213 * r[1][2], pos[2] - 0.213 * r[2][2])
@@ -579,7 +581,7 @@ class PyBulletPlant:
         return self._state(motor.tau_est(tau, self._motor_rng) if motor.noise_nm else tau)
 
     def _state(self, tau: list[float]) -> LowState:
-        from quadshake_cli.hal.sim.world import quat_to_matrix, roll_pitch
+        from quadshake_cli.handshake.rotation import quat_to_matrix, roll_pitch
 
         w = self.world
         q, dq = w.joint_states()

@@ -86,8 +86,8 @@ class Go1Robot:
             self.address = RobotAddress(str(robot_ip), int(robot_port))
         except (LinkError, ValueError) as exc:
             raise BackendUnavailable(str(exc)) from exc
-        from quadshake_cli.hal.sim.posture import PoseSettings, design
-        from quadshake_cli.hal.sim.world import robots_dir
+        from quadshake_cli.handshake.poses import design
+        from quadshake_cli.robot_model import go1_model
 
         self.controller = controller or ControllerSettings()
         if rate_hz is not None:  # the robot's network rate (robots/go1.yaml network.rate_hz)
@@ -98,7 +98,7 @@ class Go1Robot:
         self.return_s = return_s
         self.grasp_timeout_s = grasp_timeout_s
         self.local_port, self.local_host = local_port, local_host
-        self.pose_settings = poses or PoseSettings.from_yaml(Path(robots_dir()) / "go1.yaml")
+        self.pose_settings = poses or go1_model().poses
         self.poses = design(self.pose_settings)
         if limits is None or guards is None or encrypt_crc is None:
             from quadshake_cli.hal.go1.settings import load_go1_settings

@@ -57,16 +57,17 @@ class SafetyLimits:
     kp_max: N·m/rad; kd_max: N·m·s/rad (the largest gains this backend ever sends);
     first_torque_nm: N·m, the largest torque a joint may get in the first command after it was
     enabled (from damping); soft_start_s: s over which that bound rises to torque_nm.
+    No defaults here: :meth:`go1` gives robots/go1.yaml's ``limits:`` (quadshake_cli/robot_model.py).
     """
 
-    joint_min_rad: tuple[float, float, float] = (-1.047, -0.663, -2.721)
-    joint_max_rad: tuple[float, float, float] = (1.047, 2.966, -0.837)
-    torque_nm: tuple[float, float, float] = (23.7, 23.7, 35.55)
-    speed_radps: tuple[float, float, float] = (30.1, 30.1, 20.06)
-    kp_max: float = 200.0
-    kd_max: float = 10.0
-    first_torque_nm: float = 2.0
-    soft_start_s: float = 0.5
+    joint_min_rad: tuple[float, float, float]
+    joint_max_rad: tuple[float, float, float]
+    torque_nm: tuple[float, float, float]
+    speed_radps: tuple[float, float, float]
+    kp_max: float
+    kd_max: float
+    first_torque_nm: float
+    soft_start_s: float
 
     def __post_init__(self) -> None:
         for lo, hi in zip(self.joint_min_rad, self.joint_max_rad, strict=True):
@@ -78,8 +79,17 @@ class SafetyLimits:
             raise ValueError("torque, speed and gain limits must be finite and ≥ 0")
 
     @classmethod
+    def go1(cls, **changes: object) -> SafetyLimits:
+        """The Go1's limits (robots/go1.yaml ``limits:``), with the given fields replaced."""
+        from dataclasses import asdict
+
+        from quadshake_cli.robot_model import go1_model
+
+        return cls(**{**asdict(go1_model().limits), **changes})
+
+    @classmethod
     def from_mapping(cls, limits: Mapping) -> SafetyLimits:
-        """From the ``limits:`` section of robots/go1.yaml (keys as there; missing keys default)."""
+        """From a ``limits:`` section (keys as in robots/go1.yaml); a key it lacks keeps the Go1's."""
         kw: dict = {}
         for key in ("joint_min_rad", "joint_max_rad", "torque_nm", "speed_radps"):
             if key in limits:
@@ -87,7 +97,7 @@ class SafetyLimits:
         for key in ("kp_max", "kd_max", "first_torque_nm", "soft_start_s"):
             if key in limits:
                 kw[key] = float(limits[key])
-        return cls(**kw)
+        return cls.go1(**kw)
 
     @cached_property
     def per_motor(self) -> tuple[tuple[float, ...], ...]:

@@ -19,9 +19,6 @@ from quadshake_cli.hal.recording import STATES, Recording
 from quadshake_cli.hal.robot import GraspTimeout, RobotFault, StateListener
 from quadshake_cli.hal.sim.hand import GONE, HOLDING, IDLE, HandParams, VirtualHand
 from quadshake_cli.hal.sim.posture import (
-    GO1_TORQUE_LIMITS_12,
-    PoseSettings,
-    design,
     glide,
     joint_pd,
     raise_paw,
@@ -29,10 +26,12 @@ from quadshake_cli.hal.sim.posture import (
     stand_up,
     support_margin,
 )
-from quadshake_cli.hal.sim.world import SimWorld, quat_to_matrix, robots_dir, roll_pitch
+from quadshake_cli.hal.sim.world import SimWorld
 from quadshake_cli.handshake.controller import cartesian_pd
 from quadshake_cli.handshake.kinematics import HIP_ORIGIN_M
 from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.handshake.poses import design
+from quadshake_cli.handshake.rotation import quat_to_matrix, roll_pitch, rotation_entries
 from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
 from quadshake_cli.handshake.state_machine import (
     DONE,
@@ -41,6 +40,7 @@ from quadshake_cli.handshake.state_machine import (
     WAITING,
     HandshakeStateMachine,
 )
+from quadshake_cli.robot_model import PoseSettings, go1_model
 
 #: Where the person's hand rests before reaching, relative to the paw (m, world): in front, lower.
 HAND_REST_OFFSET_M = (0.30, -0.05, -0.25)
@@ -123,7 +123,7 @@ class SimRobot:
         self.rng = rng if rng is not None else np.random.default_rng(seed)
         self.gui = gui
         self.realtime = gui if realtime is None else realtime
-        self.pose_settings = poses or PoseSettings.from_yaml(robots_dir() / "go1.yaml")
+        self.pose_settings = poses or go1_model().poses
         self.poses = design(self.pose_settings)
         self.restore_between = restore_between
         self.ready_snapshot = (
@@ -245,7 +245,7 @@ class SimRobot:
         ps = self.pose_settings
         held = joint_pd(
             self.poses.paw[3:], q[3:], dq[3:], ps.kp_nm_per_rad, ps.kd_nms_per_rad,
-            GO1_TORQUE_LIMITS_12[3:],
+            go1_model().limits.torque_per_motor_nm[3:],
         )  # fmt: skip
         return [0.0, 0.0, 0.0, *held]
 
@@ -344,7 +344,7 @@ class SimRobot:
         t_wall0 = time.perf_counter()
         sim0 = self.sim_time_s
         kp_s, kd_s = self.pose_settings.kp_nm_per_rad, self.pose_settings.kd_nms_per_rad
-        q_sit, lim = self.poses.paw, GO1_TORQUE_LIMITS_12
+        q_sit, lim = self.poses.paw, go1_model().limits.torque_per_motor_nm
         # supporting joints: (index, target rad, torque limit N·m)
         support = tuple((i, q_sit[i], lim[i]) for i in range(3, 12))
         axis_fixed: tuple[float, float] | None = None
@@ -399,7 +399,7 @@ class SimRobot:
                 hstate = hand.state
                 if hstate != GONE and (hstate != IDLE or t_s >= hand.reach_start_s):
                     px, py, pz = p
-                    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _matrix(qx, qy, qz, qw)
+                    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(qx, qy, qz, qw)
                     bx, by, bz = hcx + px, hcy + py, hcz + pz
                     foot = (
                         pos[0] + r00 * bx + r01 * by + r02 * bz,
@@ -571,15 +571,6 @@ class TorqueEstimate:
         """The estimates of a whole (n, 3) torque trace (N·m), as estimate() would give them."""
         q = self.QUANTUM_NM
         return np.round((np.asarray(tau, float) + self.noise(len(tau))) / q) * q
-
-
-def _matrix(x: float, y: float, z: float, w: float) -> tuple[float, ...]:
-    """Row-major rotation matrix entries of the unit quaternion (x, y, z, w)."""
-    return (
-        1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
-        2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-        2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y),
-    )  # fmt: skip
 
 
 def _recording(rows: list[tuple], grasp_s: float | None, rate_hz: float, meta: dict) -> Recording:

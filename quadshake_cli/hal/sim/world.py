@@ -8,14 +8,13 @@ it to the trunk frame (the frame the leg kinematics use).
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 from pathlib import Path
 from typing import Any
 
-from quadshake_cli.paths import robots_dir  # noqa: F401 (re-exported: callers import it from here)
+from quadshake_cli.handshake.rotation import quat_to_matrix
+from quadshake_cli.robot_model import LEGS, go1_model
 
-LEGS = ("FR", "FL", "RR", "RL")
 JOINTS = tuple(f"{leg}_{part}_joint" for leg in LEGS for part in ("hip", "thigh", "calf"))
 GRAVITY_MPS2 = 9.81
 
@@ -43,25 +42,6 @@ def import_pybullet() -> Any:
         import pybullet
 
     return pybullet
-
-
-def quat_to_matrix(quat: tuple[float, float, float, float]) -> tuple[tuple[float, ...], ...]:
-    """Rotation matrix (rows) of a unit quaternion (x, y, z, w)."""
-    x, y, z, w = quat
-    return (
-        (1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
-        (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
-        (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)),
-    )
-
-
-def roll_pitch(quat: tuple[float, float, float, float]) -> tuple[float, float]:
-    """Roll and pitch (rad, ROS convention: nose-up pitch is negative) of a quaternion."""
-    x, y, z, w = quat
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    s = 2 * (w * y - z * x)
-    pitch = math.asin(-1.0 if s < -1.0 else (1.0 if s > 1.0 else s))
-    return roll, pitch
 
 
 class SimWorld:
@@ -106,7 +86,7 @@ class SimWorld:
         plane_shape = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=cid)
         self.ground = pb.createMultiBody(0, plane_shape, physicsClientId=cid)
         pb.changeDynamics(self.ground, -1, lateralFriction=friction, physicsClientId=cid)
-        path = Path(urdf) if urdf is not None else robots_dir() / "go1.urdf"
+        path = Path(urdf) if urdf is not None else go1_model().urdf_path
         if not path.is_file():
             from quadshake_cli.hal.robot import BackendUnavailable
 

@@ -10,6 +10,7 @@ stall it (SIGSTOP) or kill it (SIGKILL) from outside.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -17,12 +18,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[3]))
 
 from quadshake_cli.hal.go1.robot import Go1Robot  # noqa: E402
 from quadshake_cli.hal.go1.safety import GuardSettings  # noqa: E402
-from quadshake_cli.hal.sim.posture import PoseSettings  # noqa: E402
 from quadshake_cli.handshake.params import Handshake  # noqa: E402
+from quadshake_cli.robot_model import go1_model  # noqa: E402
 from quadshake_cli.study.protocol import load_protocol  # noqa: E402
 
 TINY = Path(__file__).resolve().parents[2] / "data" / "tiny.yaml"
-FAST = PoseSettings(stand_settle_s=0.2, sit_s=1.2, paw_s=0.6, paw_hold_s=0.5)
+FAST = dataclasses.replace(  # robots/go1.yaml's poses, moved through faster
+    go1_model().poses, stand_settle_s=0.2, sit_s=1.2, paw_s=0.6, paw_hold_s=0.5
+)
 SHAKE = Handshake(amplitude_cm=5.0, frequency_hz=2.0, stiffness=115.0, duration_s=1.0)
 
 

@@ -151,7 +151,7 @@ def test_silence_puts_every_motor_in_damping_within_the_watchdog() -> None:
         # now and then, and a stall before the silence would (rightly) trip the watchdog first
         guards = GuardSettings(watchdog_s=0.25, position_margin_rad=None)
         # no soft start: the hold is sent as asked from the first tick (test_safety.py tests it)
-        safety = Safety(SafetyLimits(soft_start_s=0.0), guards, time.perf_counter)
+        safety = Safety(SafetyLimits.go1(soft_start_s=0.0), guards, time.perf_counter)
         loop = ControlLoop(link, safety, rate_hz=500)
         hold = LowCmd()
         hold.motors[7] = MotorCmd(0x0A, 1.25, 0.0, 0.0, 50.0, 2.0)
@@ -177,4 +177,4 @@ def test_silence_puts_every_motor_in_damping_within_the_watchdog() -> None:
 def clamp_ok(cmd: LowCmd) -> LowCmd:
     from quadshake_cli.hal.go1.safety import clamp_low_cmd
 
-    return clamp_low_cmd(cmd, SafetyLimits())
+    return clamp_low_cmd(cmd, SafetyLimits.go1())

@@ -91,7 +91,7 @@ def test_loop_damps_until_state_and_survives_a_broken_behaviour() -> None:
     # a generous watchdog: this test answers from its own thread, which a loaded machine may stall
     guards = GuardSettings(watchdog_s=1.0, position_margin_rad=None)
     # no soft start: the command goes out as asked (test_safety.py tests the soft start)
-    safety = Safety(SafetyLimits(soft_start_s=0.0), guards, time.perf_counter)
+    safety = Safety(SafetyLimits.go1(soft_start_s=0.0), guards, time.perf_counter)
     loop = ControlLoop(link, safety, rate_hz=500)
     wanted = LowCmd()
     wanted.motors[4] = MotorCmd(0x0A, 1.0, 0.0, 0.0, 20.0, 1.0)

@@ -3,6 +3,7 @@ jitter, silence, and the refusals when there is no robot address or no robot."""
 
 from __future__ import annotations
 
+import dataclasses
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -13,12 +14,14 @@ from emulator_process import counters, read_journal, start_emulator, stop_emulat
 from quadshake_cli.hal.go1.robot import Go1Robot
 from quadshake_cli.hal.go1.safety import GuardSettings
 from quadshake_cli.hal.robot import BackendUnavailable, Robot, RobotFault
-from quadshake_cli.hal.sim.posture import PoseSettings
 from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.robot_model import go1_model
 from quadshake_cli.study.protocol import load_protocol
 
 # shorter transitions than robots/go1.yaml so the tests stay fast (same poses)
-FAST = PoseSettings(stand_settle_s=0.2, sit_s=1.2, paw_s=0.6, paw_hold_s=0.5)
+FAST = dataclasses.replace(
+    go1_model().poses, stand_settle_s=0.2, sit_s=1.2, paw_s=0.6, paw_hold_s=0.5
+)
 SHAKE = Handshake(amplitude_cm=5.0, frequency_hz=2.0, stiffness=115.0, duration_s=1.0)
 TINY = Path(__file__).resolve().parents[2] / "data" / "tiny.yaml"
 PROTOCOL = load_protocol(TINY)

@@ -39,7 +39,7 @@ from quadshake_cli.hal.go1.wire import (
 VECTORS = json.loads(
     (Path(__file__).parents[3] / "docs" / "specs" / "go1-lowcmd-vectors.json").read_text()
 )
-LIMITS = SafetyLimits()
+LIMITS = SafetyLimits.go1()
 SIT_Q = (-0.123, 0.086, -1.898, -0.510, 1.285, -1.570, 0.017, 1.291, -2.522, -0.017, 1.291, -2.522)
 
 
@@ -104,7 +104,7 @@ def test_torque_mode_keeps_stop_sentinels_only_without_gains() -> None:
 
 
 def test_right_leg_hip_interval_is_mirrored() -> None:
-    limits = SafetyLimits(joint_min_rad=(-0.5, -0.663, -2.721), joint_max_rad=(1.0, 2.966, -0.837))
+    limits = SafetyLimits.go1(joint_min_rad=(-0.5, -0.663, -2.721), joint_max_rad=(1.0, 2.966, -0.837))
     cmd = LowCmd()
     for i in (0, 3, 6, 9):
         cmd.motors[i] = MotorCmd(0x0A, 0.9, 0.0, 0.0, 10.0, 1.0)
@@ -117,7 +117,7 @@ def test_limits_from_robot_settings() -> None:
     assert limits.kp_max == 80.0 and limits.torque_nm == (10.0, 10.0, 15.0)
     assert limits.joint_max_rad == (1.047, 2.966, -0.837)
     with pytest.raises(ValueError):
-        SafetyLimits(joint_min_rad=(1.0, 0.0, 0.0), joint_max_rad=(0.0, 1.0, 1.0))
+        SafetyLimits.go1(joint_min_rad=(1.0, 0.0, 0.0), joint_max_rad=(0.0, 1.0, 1.0))
 
 
 # ------------------------------------------------------------------------------- property test
@@ -134,7 +134,7 @@ motors = st.builds(
 @given(st.lists(motors, min_size=20, max_size=20))
 def test_no_packet_leaves_outside_the_limits(wanted: list[MotorCmd]) -> None:
     # the soft start (tested below) would scale the first command: this is about the clamp
-    safety = Safety(SafetyLimits(soft_start_s=0.0), GuardSettings(), FakeClock())
+    safety = Safety(SafetyLimits.go1(soft_start_s=0.0), GuardSettings(), FakeClock())
     safety.on_state(state_with())
     sent = safety.command(LowCmd(motors=wanted))
     decoded = decode_low_cmd(encode_low_cmd(sent))  # what the robot would receive
@@ -204,7 +204,7 @@ def test_watchdog() -> None:
 
 def test_safety_supervisor_latches_and_damps() -> None:
     clock = FakeClock()
-    no_soft_start = SafetyLimits(soft_start_s=0.0)  # the soft start is tested below
+    no_soft_start = SafetyLimits.go1(soft_start_s=0.0)  # the soft start is tested below
     safety = Safety(no_soft_start, GuardSettings(watchdog_s=0.02), clock)
     wanted = LowCmd()
     wanted.motors[0] = MotorCmd(0x0A, 0.0, 0.0, 1.0, 20.0, 1.0)
@@ -271,7 +271,7 @@ def test_first_torque_after_enabling_each_joint_stays_within_the_bound() -> None
     start the calves would get kp·Δq ≈ 100 N·m (clamped 35.55) in the first command."""
     lying = (0.0, 1.2, -2.7) * 4
     clock = FakeClock()
-    limits = SafetyLimits(first_torque_nm=2.0, soft_start_s=0.5)
+    limits = SafetyLimits.go1(first_torque_nm=2.0, soft_start_s=0.5)
     safety = Safety(limits, GuardSettings(position_margin_rad=None), clock)
     state = state_with(q=lying)
     safety.on_state(state)

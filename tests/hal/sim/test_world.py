@@ -6,8 +6,9 @@ import math
 
 import pytest
 
-from quadshake_cli.hal.sim.world import SimWorld, quat_to_matrix, roll_pitch
+from quadshake_cli.hal.sim.world import SimWorld
 from quadshake_cli.handshake.kinematics import HIP_ORIGIN_M, foot_position
+from quadshake_cli.handshake.rotation import quat_to_matrix, roll_pitch
 
 
 @pytest.fixture(scope="module")
