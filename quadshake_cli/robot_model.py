@@ -130,7 +130,11 @@ class _Section:
         return _Section(self.path, f"{self.where}.{key}", self._raw(key))
 
     def _check(self, key: str, value: object, minimum: float | None) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not math.isfinite(value)
+        ):
             raise RobotModelError(
                 f"{self.path}: {self.where}.{key}: {value!r} is not a finite number"
             )

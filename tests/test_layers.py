@@ -34,21 +34,19 @@ RANK = {
     "process_pool": 0,
     "__init__": 0,  # the package itself: __version__
 }
-#: same-rank imports that are allowed (a backend uses the shared hal interface).
-ALLOWED_SIDEWAYS = {("hal/go1", "hal"), ("hal/sim", "hal")}
+#: same-rank imports that are allowed (a backend uses the shared hal interface; the robot model
+#: finds the shipped robots/ folder through paths).
+ALLOWED_SIDEWAYS = {("hal/go1", "hal"), ("hal/sim", "hal"), ("robot_model", "paths")}
 
 #: Known violations that other work in progress removes: (importing file, imported module).
 #: The test fails when one of them is gone (delete it here, so the list only shrinks) and when a
 #: violation not listed appears.
 KNOWN_VIOLATIONS = {
-    # issue 13 items 2-3, the control-step engineer: robot facts (posture, the robot files) move
-    # to the robot model, quaternion math to one place; the emulator (a PyBullet Go1 behind the
-    # Go1's wire) also drives the simulator's world and hand.
+    # issue 13: the emulator (a PyBullet Go1 behind the Go1's wire) drives the simulator's world
+    # (stand_up of hal/sim/posture, SimWorld) and hand; the lead moves it to a component of its own.
     ("quadshake_cli/hal/go1/emulator.py", "quadshake_cli.hal.sim.hand"),
     ("quadshake_cli/hal/go1/emulator.py", "quadshake_cli.hal.sim.posture"),
     ("quadshake_cli/hal/go1/emulator.py", "quadshake_cli.hal.sim.world"),
-    ("quadshake_cli/hal/go1/robot.py", "quadshake_cli.hal.sim.posture"),
-    ("quadshake_cli/hal/go1/robot.py", "quadshake_cli.hal.sim.world"),
 }
 
 

@@ -25,6 +25,7 @@ def error_exit_codes() -> list[tuple[type[BaseException], ExitCode]]:
     from quadshake_cli.hal.go1.settings import ConfigError
     from quadshake_cli.hal.robot import BackendUnavailable, GraspTimeout, RobotFault
     from quadshake_cli.handshake.params import ParameterError
+    from quadshake_cli.robot_model import RobotModelError
     from quadshake_cli.study import errors
     from quadshake_cli.study.protocol import ProtocolError
 
@@ -39,6 +40,7 @@ def error_exit_codes() -> list[tuple[type[BaseException], ExitCode]]:
         (errors.StudyError, ExitCode.ERROR),  # not found, unwritable, corrupt, a missing answer
         (BackendUnavailable, ExitCode.BACKEND_UNAVAILABLE),
         (ConfigError, ExitCode.INVALID_CONFIG),
+        (RobotModelError, ExitCode.INVALID_CONFIG),
         (RobotFault, ExitCode.ERROR),
         (GraspTimeout, ExitCode.ERROR),
     ]

@@ -12,7 +12,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from quadshake_cli.handshake.kinematics import FOOT_RADIUS_M, HIP_ORIGIN_M, SIDE, Vec3, inverse_kinematics
+from quadshake_cli.handshake.kinematics import (
+    FOOT_RADIUS_M,
+    HIP_ORIGIN_M,
+    SIDE,
+    Vec3,
+    inverse_kinematics,
+)
 from quadshake_cli.robot_model import PoseSettings
 
 

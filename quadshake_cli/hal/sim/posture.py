@@ -14,6 +14,7 @@ from quadshake_cli.handshake.poses import Poses
 from quadshake_cli.handshake.trajectory import smoothstep
 from quadshake_cli.robot_model import PoseSettings, go1_model
 
+
 def joint_pd(
     q_d: tuple[float, ...] | list[float],
     q: list[float],

@@ -104,7 +104,9 @@ def test_torque_mode_keeps_stop_sentinels_only_without_gains() -> None:
 
 
 def test_right_leg_hip_interval_is_mirrored() -> None:
-    limits = SafetyLimits.go1(joint_min_rad=(-0.5, -0.663, -2.721), joint_max_rad=(1.0, 2.966, -0.837))
+    limits = SafetyLimits.go1(
+        joint_min_rad=(-0.5, -0.663, -2.721), joint_max_rad=(1.0, 2.966, -0.837)
+    )
     cmd = LowCmd()
     for i in (0, 3, 6, 9):
         cmd.motors[i] = MotorCmd(0x0A, 0.9, 0.0, 0.0, 10.0, 1.0)

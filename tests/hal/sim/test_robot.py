@@ -11,8 +11,8 @@ from support.sine_fit import sine_fit
 from quadshake_cli.hal.robot import GraspTimeout, Robot
 from quadshake_cli.hal.sim.hand import HandParams
 from quadshake_cli.hal.sim.robot import SimRobot
-from quadshake_cli.handshake.rotation import roll_pitch
 from quadshake_cli.handshake.params import Handshake
+from quadshake_cli.handshake.rotation import roll_pitch
 from quadshake_cli.handshake.settings import GraspSettings
 
 # the paper's handshake A; people with a gentle tug and no entrainment, for clear comparisons
