@@ -217,3 +217,21 @@ def test_every_user_follows_a_changed_yaml(tmp_path: Path) -> None:
         "(20.0, 21.0, 30.0) (20.0, 21.0, 30.0)",
         "(20.0, 21.0, 30.0) (0.35, -0.16, -0.16)",
     ]
+
+
+def test_the_go1_backend_refuses_a_robot_file_without_its_limits(tmp_path: Path) -> None:
+    # before the robot model, a missing limits.torque_nm silently became 23.7/23.7/35.55 N·m
+    from quadshake_cli.hal.go1.settings import ConfigError, load_go1_settings
+
+    robot = tmp_path / "go1.yaml"
+    robot.write_text(yaml.safe_dump(without(shipped(), "limits.torque_nm")), encoding="utf-8")
+    with pytest.raises(ConfigError) as info:
+        load_go1_settings(robot_yaml=robot, bench_config="")
+    assert "limits.torque_nm is missing" in str(info.value) and "\n" not in str(info.value)
+    weaker = with_value(shipped(), "limits.torque_nm", [10.0, 11.0, 12.0])
+    robot.write_text(yaml.safe_dump(weaker), encoding="utf-8")
+    assert load_go1_settings(robot_yaml=robot, bench_config="").limits.torque_nm == (
+        10.0,
+        11.0,
+        12.0,
+    )

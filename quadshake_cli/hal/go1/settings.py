@@ -39,6 +39,14 @@ class Go1Settings:
     sources: tuple[str, ...] = ()
 
 
+def _section(path: Path, data: Mapping, name: str) -> Mapping:
+    """data[name] (a mapping; empty when absent), or ConfigError naming the file."""
+    section = data.get(name) or {}
+    if not isinstance(section, Mapping):
+        raise ConfigError(f"{path}: {name}: must be a mapping")
+    return section
+
+
 def _read(path: Path) -> Mapping:
     import yaml
 
@@ -168,26 +176,27 @@ def load_go1_settings(
     """Settings from robot_yaml (default: the shipped robots/go1.yaml), overlaid by
     bench_config (default: the file named by $QUADSHAKE_GO1_CONFIG, if set), which is checked
     first (:func:`check_bench`)."""
+    import dataclasses
+
     from quadshake_cli.paths import robots_dir
+    from quadshake_cli.robot_model import RobotModelError, load_robot_model
 
     files = [Path(robot_yaml) if robot_yaml is not None else robots_dir() / "go1.yaml"]
+    try:  # the robot's physical limits: the robot model is the one reader of limits:
+        physical = dataclasses.asdict(load_robot_model(files[0]).limits)
+    except RobotModelError as exc:
+        raise ConfigError(str(exc)) from exc
     bench = bench_config if bench_config is not None else os.environ.get(BENCH_CONFIG_ENV)
     if bench:
         files.append(Path(bench))
-    limits: dict = {}
-    network: dict = {}
-    shipped: Mapping | None = None
-    for path in files:
+    shipped = {**_read(files[0]), "limits": physical}
+    limits: dict = dict(physical)
+    network: dict = dict(_section(files[0], shipped, "network"))
+    for path in files[1:]:
         data = _read(path)
-        if shipped is None:
-            shipped = data
-        else:
-            check_bench(path, data, shipped)
-        for name, target in (("limits", limits), ("network", network)):
-            section = data.get(name) or {}
-            if not isinstance(section, Mapping):
-                raise ConfigError(f"{path}: {name}: must be a mapping")
-            target.update(section)
+        check_bench(path, data, shipped)
+        limits.update(_section(path, data, "limits"))
+        network.update(_section(path, data, "network"))
     try:
         return Go1Settings(
             limits=SafetyLimits.from_mapping(limits),
