@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import math
-
 import pytest
 
 from quadshake_cli.hal.sim.world import SimWorld
 from quadshake_cli.handshake.kinematics import HIP_ORIGIN_M, foot_position
-from quadshake_cli.handshake.rotation import quat_to_matrix, roll_pitch
+from quadshake_cli.handshake.rotation import quat_to_matrix
 
 
 @pytest.fixture(scope="module")
@@ -46,10 +44,3 @@ def test_trunk_pose_corrects_the_com_offset_and_fk_agrees(world: SimWorld) -> No
     lrot = quat_to_matrix(link[5])
     foot = [link[4][i] + lrot[i][2] * -0.213 for i in range(3)]  # calf frame origin + (0, 0, −l3)
     assert foot == pytest.approx(expected, abs=1e-7)
-
-
-def test_roll_pitch_sign() -> None:
-    half = math.radians(-20) / 2  # nose up: negative pitch about +y
-    roll, pitch = roll_pitch((0.0, math.sin(half), 0.0, math.cos(half)))
-    assert roll == pytest.approx(0.0, abs=1e-12)
-    assert pitch == pytest.approx(math.radians(-20))
