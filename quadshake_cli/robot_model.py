@@ -211,8 +211,9 @@ def parse_robot_model(path: Path, text: str) -> RobotModel:
     """The RobotModel in YAML ``text`` (read from ``path``, named in every error)."""
     import yaml
 
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's when built with it
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=loader)  # noqa: S506 (a safe loader)
     except yaml.YAMLError as exc:
         problem = " ".join(str(exc).split())
         raise RobotModelError(f"{path}: not valid YAML ({problem}); fix the syntax") from exc
