@@ -256,7 +256,8 @@ def power_profile(seed: int = 3) -> list[tuple[str, float, float]]:
 
     import numpy as np
 
-    from quadshake_cli.hal.go1.emulator import Go1Emulator, PyBulletPlant
+    from quadshake_cli.hal.emulator.plant import PyBulletPlant
+    from quadshake_cli.hal.emulator.server import Go1Emulator
     from quadshake_cli.hal.go1.robot import Go1Robot
     from quadshake_cli.hal.go1.safety import GuardSettings
     from quadshake_cli.hal.sim.hand import HandParams

@@ -24,6 +24,7 @@ RANK = {
     "hal": 2,
     "hal/go1": 2,
     "hal/sim": 2,
+    "hal/emulator": 2,
     "learning": 2,
     "analysis": 2,
     "handshake": 1,
@@ -36,18 +37,20 @@ RANK = {
 }
 #: same-rank imports that are allowed (a backend uses the shared hal interface; the robot model
 #: finds the shipped robots/ folder through paths).
-ALLOWED_SIDEWAYS = {("hal/go1", "hal"), ("hal/sim", "hal"), ("robot_model", "paths")}
-
-#: Known violations that other work in progress removes: (importing file, imported module).
-#: The test fails when one of them is gone (delete it here, so the list only shrinks) and when a
-#: violation not listed appears.
-KNOWN_VIOLATIONS = {
-    # issue 13: the emulator (a PyBullet Go1 behind the Go1's wire) drives the simulator's world
-    # (stand_up of hal/sim/posture, SimWorld) and hand; the lead moves it to a component of its own.
-    ("quadshake_cli/hal/go1/emulator.py", "quadshake_cli.hal.sim.hand"),
-    ("quadshake_cli/hal/go1/emulator.py", "quadshake_cli.hal.sim.posture"),
-    ("quadshake_cli/hal/go1/emulator.py", "quadshake_cli.hal.sim.world"),
+ALLOWED_SIDEWAYS = {
+    ("hal/go1", "hal"),
+    ("hal/sim", "hal"),
+    ("robot_model", "paths"),
+    # the emulator (a simulated Go1 behind the Go1's wire) is where the two backends meet;
+    # neither backend imports it, `robot emulate` (cli) runs it
+    ("hal/emulator", "hal"),
+    ("hal/emulator", "hal/go1"),
+    ("hal/emulator", "hal/sim"),
 }
+
+#: Known violations (importing file, imported module): none left. The test fails when a listed one
+#: is gone (so the list only shrinks) and when a violation not listed appears.
+KNOWN_VIOLATIONS: set[tuple[str, str]] = set()
 
 
 def component(parts: tuple[str, ...]) -> str:
@@ -55,7 +58,7 @@ def component(parts: tuple[str, ...]) -> str:
     ``()`` or ``("__init__",)`` → the package itself)."""
     if not parts or parts == ("__init__",):
         return "__init__"
-    if parts[0] == "hal" and len(parts) >= 2 and parts[1] in ("go1", "sim"):
+    if parts[0] == "hal" and len(parts) >= 2 and parts[1] in ("go1", "sim", "emulator"):
         return f"hal/{parts[1]}"
     return parts[0]
 

@@ -73,7 +73,7 @@ def test_the_kinematics_are_the_yaml_numbers() -> None:
 
 
 def test_the_limits_are_the_yaml_numbers_everywhere() -> None:
-    from quadshake_cli.hal.go1.emulator import MOTOR_TORQUE_NM
+    from quadshake_cli.hal.emulator.motor import MOTOR_TORQUE_NM
     from quadshake_cli.hal.go1.safety import SafetyLimits
     from quadshake_cli.handshake.settings import ControllerSettings
 
@@ -202,7 +202,7 @@ def test_every_user_follows_a_changed_yaml(tmp_path: Path) -> None:
         from quadshake_cli.handshake.kinematics import THIGH_M, foot_position
         from quadshake_cli.handshake.settings import ControllerSettings
         from quadshake_cli.hal.go1.safety import SafetyLimits
-        from quadshake_cli.hal.go1.emulator import MOTOR_TORQUE_NM
+        from quadshake_cli.hal.emulator.motor import MOTOR_TORQUE_NM
         from quadshake_cli.hal.sim.robot import SimRobot
         print(THIGH_M, round(foot_position((0.0, 0.0, 0.0))[2], 6))
         print(ControllerSettings().torque_limits_nm, SafetyLimits.go1().torque_nm)

@@ -161,7 +161,9 @@ def emulate_cmd(
     ),
 ) -> None:
     """A Go1 on loopback: answer Unitree's low-level UDP protocol from the PyBullet model (Ctrl-C stops)."""
-    from quadshake_cli.hal.go1.emulator import Faults, HandTiming, MotorModel, run_emulator
+    from quadshake_cli.hal.emulator.motor import MotorModel
+    from quadshake_cli.hal.emulator.plant import HandTiming
+    from quadshake_cli.hal.emulator.server import Faults, run_emulator
     from quadshake_cli.hal.robot import BackendUnavailable
     from quadshake_cli.study.protocol import load_protocol
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from emulator_process import start_emulator, stop_emulator
 
-from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator
+from quadshake_cli.hal.emulator.server import Faults, Go1Emulator
 from quadshake_cli.hal.go1.link import RobotAddress, UdpLink
 from quadshake_cli.hal.go1.safety import damping_cmd
 from quadshake_cli.hal.go1.wire import BmsState, LowCmd, LowState, MotorState

@@ -10,7 +10,8 @@ import time
 import numpy as np
 import pytest
 
-from quadshake_cli.hal.go1.emulator import Faults, Go1Emulator, motor_torques
+from quadshake_cli.hal.emulator.motor import motor_torques
+from quadshake_cli.hal.emulator.server import Faults, Go1Emulator
 from quadshake_cli.hal.go1.link import RobotAddress, UdpLink
 from quadshake_cli.hal.go1.loop import ControlLoop
 from quadshake_cli.hal.go1.safety import GuardSettings, Safety, SafetyLimits, damping_cmd
