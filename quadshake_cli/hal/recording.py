@@ -2,9 +2,14 @@
 
 The Recording itself, its CSV columns, units and state labels live with the records format
 (`quadshake_cli.records.recording`, docs/records.md); they are re-exported here for the backends.
+One row per control step, in the order of COLUMNS (t, state, p_d, p, v, q, dq, tau, hand, z_d, z,
+hand_z, pitch), in one float array grown by doubling: a step writes one row and allocates nothing
+that outlives it.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -18,17 +23,22 @@ from quadshake_cli.records.recording import (
 
 __all__ = ["COLUMNS", "SCALAR_COLUMNS", "STATES", "VECTOR_COLUMNS", "Recording", "RecordingBuffer"]
 
+_NAN = math.nan
+#: first column of each vector and the column of each scalar in a row (the order of COLUMNS)
+_VECTOR_AT = {name: 2 + 3 * i for i, name in enumerate(VECTOR_COLUMNS)}
+_SCALAR_AT = {name: 2 + 3 * len(VECTOR_COLUMNS) + i for i, name in enumerate(SCALAR_COLUMNS)}
+
 
 class RecordingBuffer:
-    """Preallocated storage a control loop fills one step at a time (no per-step allocation)."""
+    """Preallocated storage a control loop fills one step at a time.
+
+    capacity: rows before the first growth (it doubles when full); rate_hz: the control rate.
+    """
 
     def __init__(self, capacity: int, rate_hz: float = 1000.0) -> None:
         self.rate_hz = rate_hz
         self.n = 0
-        self.t = np.zeros(capacity)
-        self.state = np.zeros(capacity, dtype=np.int8)
-        self.vectors = {name: np.full((capacity, 3), np.nan) for name in VECTOR_COLUMNS}
-        self.scalars = {name: np.full(capacity, np.nan) for name in SCALAR_COLUMNS}
+        self._rows = np.empty((max(1, int(capacity)), len(COLUMNS)))
 
     def append(
         self,
@@ -44,49 +54,46 @@ class RecordingBuffer:
         z: float,
         pitch: float,
         hand=None,
-        hand_z: float = float("nan"),
+        hand_z: float = _NAN,
     ) -> None:
+        """One step: t (s), state index into STATES, the vectors (see Recording), hand None = NaN.
+
+        The row is written in the order of COLUMNS (p_d, p, v, q, dq, tau, hand; z_d, z, hand_z,
+        pitch), which is the order of VECTOR_COLUMNS and SCALAR_COLUMNS."""
         i = self.n
-        if i >= self.t.shape[0]:
+        if i >= self._rows.shape[0]:
             self._grow()
-        self.t[i] = t
-        self.state[i] = state
-        vec = self.vectors
-        vec["p_d"][i] = p_d
-        vec["p"][i] = p
-        vec["v"][i] = v
-        vec["q"][i] = q
-        vec["dq"][i] = dq
-        vec["tau"][i] = tau
-        if hand is not None:
-            vec["hand"][i] = hand
-        sc = self.scalars
-        sc["z_d"][i] = z_d
-        sc["z"][i] = z
-        sc["hand_z"][i] = hand_z
-        sc["pitch"][i] = pitch
+        if hand is None:
+            h0 = h1 = h2 = _NAN
+        else:
+            h0, h1, h2 = hand
+        self._rows[i] = (
+            t, state, p_d[0], p_d[1], p_d[2], p[0], p[1], p[2], v[0], v[1], v[2],
+            q[0], q[1], q[2], dq[0], dq[1], dq[2], tau[0], tau[1], tau[2], h0, h1, h2,
+            z_d, z, hand_z, pitch,
+        )  # fmt: skip
         self.n = i + 1
 
     def _grow(self) -> None:
-        size = max(1, self.t.shape[0]) * 2
-        self.t = np.resize(self.t, size)
-        self.state = np.resize(self.state, size)
-        for name, arr in self.vectors.items():
-            grown = np.full((size, 3), np.nan)
-            grown[: arr.shape[0]] = arr
-            self.vectors[name] = grown
-        for name, arr in self.scalars.items():
-            grown = np.full(size, np.nan)
-            grown[: arr.shape[0]] = arr
-            self.scalars[name] = grown
+        rows = np.empty((2 * self._rows.shape[0], self._rows.shape[1]))
+        rows[: self.n] = self._rows[: self.n]
+        self._rows = rows
+
+    def copy(self) -> RecordingBuffer:
+        """A new buffer holding the same rows (and as much room)."""
+        other = RecordingBuffer(self._rows.shape[0], self.rate_hz)
+        other._rows[: self.n] = self._rows[: self.n]
+        other.n = self.n
+        return other
 
     def recording(self, grasp_s: float | None, meta: dict | None = None) -> Recording:
-        n = self.n
+        """The rows so far as a Recording (copies: the buffer may go on)."""
+        a = self._rows[: self.n]
         return Recording(
-            t=self.t[:n].copy(),
-            state=self.state[:n].copy(),
-            **{k: v[:n].copy() for k, v in self.vectors.items()},
-            **{k: v[:n].copy() for k, v in self.scalars.items()},
+            t=a[:, 0].copy(),
+            state=a[:, 1].astype(np.int8),
+            **{name: a[:, i : i + 3].copy() for name, i in _VECTOR_AT.items()},
+            **{name: a[:, i].copy() for name, i in _SCALAR_AT.items()},
             grasp_s=grasp_s,
             rate_hz=self.rate_hz,
             meta=dict(meta or {}),

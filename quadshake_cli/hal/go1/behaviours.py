@@ -4,9 +4,9 @@
   (q target, Kp, Kd in the command): stand → sit → paw, and back. Kp and Kd ramp in over
   ``ramp_s`` (Unitree's examples ramp their gains over hundreds of cycles), so a glide that starts
   from an unknown pose never steps the torque.
-* ``PawBehaviour`` — the handshake: the shared core's state machine and Cartesian PD on the FR leg,
-  sent as pure torque (Kp = Kd = 0 with the stop sentinels), joint PD holding the sit on the others;
-  the grasp detector is fed the FR motors' *measured* torques (tauEst).
+* ``PawBehaviour`` — the handshake: the shared control step (handshake/control_step.py) on the FR
+  leg, sent as pure torque (Kp = Kd = 0 with the stop sentinels), joint PD holding the sit on the
+  others; the step's grasp detector and record get the FR motors' *measured* torques (tauEst).
 
 A behaviour is a callable ``(state, t_s) -> LowCmd`` (see loop.Behaviour); it runs inside the
 control process (control_process.py) and reports through ``done`` and ``events``.
@@ -29,14 +29,14 @@ from quadshake_cli.hal.go1.wire import (
     LowState,
     MotorCmd,
 )
-from quadshake_cli.hal.recording import STATES, RecordingBuffer
+from quadshake_cli.hal.recording import RecordingBuffer
+from quadshake_cli.handshake.control_step import ControlStep
 from quadshake_cli.handshake.controller import cartesian_pd
 from quadshake_cli.handshake.settings import ControllerSettings
-from quadshake_cli.handshake.state_machine import DONE, SHAKING, WAITING, HandshakeStateMachine
-from quadshake_cli.handshake.trajectory import height_on_axis, smoothstep
+from quadshake_cli.handshake.state_machine import DONE, HandshakeStateMachine
+from quadshake_cli.handshake.trajectory import smoothstep
 
 _RESERVED = (MotorCmd(),) * (N_MOTORS - N_JOINTS)
-_STATE_INDEX = {name: i for i, name in enumerate(STATES)}
 
 
 def joint_pd_cmd(target: Sequence[float], kp: float, kd: float, first: int = 0) -> list[MotorCmd]:
@@ -128,14 +128,17 @@ class RobotSteps:
 
 
 class PawBehaviour:
-    """The FR leg under the shared core; the other legs hold ``support`` (rad) by joint PD.
+    """The FR leg under the shared control step; the other legs hold ``support`` (rad) by joint PD.
 
     machine: the handshake state machine (None: just hold the paw at p_nom with waiting stiffness
-    for ``hold_s`` seconds); buffer: where each step is recorded; timeout_s: waiting limit.
+    for ``hold_s`` seconds); buffer: where each step is recorded (a new one if None); timeout_s:
+    waiting limit (s).
 
-    Time is the robot's (``RobotSteps`` on LowState.tick): the state machine advances, and the
-    recording gets a row, once per control period of *robot* time; a tick of the loop without a
-    new state repeats the last command (the Cartesian PD is never recomputed on a stale state).
+    This is the wire around handshake/control_step.py: LowState → the step's inputs (FR q, q̇,
+    tauEst, IMU pitch), its torques → LowCmd. Time is the robot's (``RobotSteps`` on LowState.tick):
+    the step advances, and the recording gets a row, once per control period of *robot* time; a
+    tick of the loop without a new state repeats the last command (the Cartesian PD is never
+    recomputed on a stale state).
     """
 
     def __init__(
@@ -154,21 +157,30 @@ class PawBehaviour:
         self.p_nom = p_nom
         self.support = joint_pd_cmd(support, kp, kd, first=3) + list(_RESERVED)
         self.machine = machine
-        self.buffer = buffer
-        self.timeout_steps = (
-            math.inf if math.isinf(timeout_s) else round(timeout_s / controller.dt_s)
-        )
-        self.hold_steps = math.inf if math.isinf(hold_s) else round(hold_s / controller.dt_s)
-        self.steps = 0
-        self.timed_out = False
         self.done = threading.Event()
         self.events: queue.SimpleQueue[str] = queue.SimpleQueue()
-        self._axis_pitch: float | None = None
+        self.step: ControlStep | None = None
+        if machine is not None:
+            buffer = buffer or RecordingBuffer(round(60.0 * controller.rate_hz), controller.rate_hz)
+            self.step = ControlStep(machine, buffer, timeout_s, on_state=self.events.put)
+        self.buffer = buffer
+        self.hold_steps = math.inf if math.isinf(hold_s) else round(hold_s / controller.dt_s)
+        self._held_steps = 0
         self.kp, self.kd = kp, kd
         self._last_tau = (0.0, 0.0, 0.0)
         self._hold_cmd: LowCmd | None = None
         self._cmd: LowCmd | None = None
         self.robot_steps = RobotSteps(controller.dt_s)
+
+    @property
+    def steps(self) -> int:
+        """Control steps of robot time taken so far."""
+        return self._held_steps if self.step is None else self.step.steps
+
+    @property
+    def timed_out(self) -> bool:
+        """True when the wait for a grasp ran out (timeout_s)."""
+        return self.step is not None and self.step.timed_out
 
     def _between(self, q: tuple[float, float, float]) -> LowCmd:
         """Once the handshake is done, until the next behaviour: hold the FR joints where they
@@ -184,6 +196,18 @@ class PawBehaviour:
             self._hold_cmd = LowCmd(fr + list(self.support))
         return self._hold_cmd
 
+    def _torque_cmd(self, tau: tuple[float, float, float]) -> LowCmd:
+        """FR in pure torque mode (N·m; Kp = Kd = 0, the stop sentinels), the support legs' PD."""
+        t0, t1, t2 = tau
+        return LowCmd(
+            [
+                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t0, 0.0, 0.0),
+                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t1, 0.0, 0.0),
+                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t2, 0.0, 0.0),
+                *self.support,
+            ]
+        )
+
     def __call__(self, state: LowState, t_s: float) -> LowCmd:
         n = self.robot_steps(state)
         if n == 0 and self._cmd is not None:
@@ -192,62 +216,28 @@ class PawBehaviour:
         m = state.motors
         q = (m[0].q, m[1].q, m[2].q)
         dq = (m[0].dq, m[1].dq, m[2].dq)
-        sm = self.machine
-        if sm is not None and self.done.is_set():
-            return self._between(q)
-        if sm is None:  # holding the paw at its nominal position (prepare)
-            p_d, k, name = self.p_nom, self.controller.waiting_stiffness, WAITING
-        else:
-            target = sm.target()
-            p_d, k, name = target.p_d, target.stiffness, target.state
-        out = cartesian_pd(q, dq, p_d, k, self.controller)
-        t0, t1, t2 = out.tau
-        cmd = LowCmd(
-            [
-                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t0, 0.0, 0.0),
-                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t1, 0.0, 0.0),
-                MotorCmd(MODE_SERVO, POS_STOP_F, VEL_STOP_F, t2, 0.0, 0.0),
-                *self.support,
-            ]
-        )
-        self._cmd = cmd
-        if self.done.is_set():
-            return cmd
-        self._last_tau = (t0, t1, t2)
-        if sm is None:
-            self.steps += n
-            if self.steps >= self.hold_steps:
-                self.done.set()
-            return cmd
-        pitch = state.imu.rpy[1]
-        tau_est = (m[0].tau_est, m[1].tau_est, m[2].tau_est)
-        axis = pitch if self._axis_pitch is None else self._axis_pitch
-        for _ in range(n):  # one row and one step of the state machine per robot step
-            self.steps += 1
-            if self.buffer is not None:
-                self.buffer.append(
-                    (self.steps - 1) * self.controller.dt_s,
-                    _STATE_INDEX.get(name, 0),
-                    p_d,
-                    out.p,
-                    out.v,
-                    q,
-                    dq,
-                    tau_est,
-                    height_on_axis(p_d, self.p_nom, axis),
-                    height_on_axis(out.p, self.p_nom, axis),
-                    pitch,
-                )
-            new = sm.advance(tau_est, pitch)
-            if new != name:
-                if new == SHAKING:
-                    self._axis_pitch = sm.pitch_rad
-                self.events.put(new)
-                if new == DONE:
+        step = self.step
+        if step is None:  # holding the paw at its nominal position (prepare)
+            out = cartesian_pd(
+                q, dq, self.p_nom, self.controller.waiting_stiffness, self.controller
+            )
+            self._cmd = cmd = self._torque_cmd(out.tau)
+            if not self.done.is_set():
+                self._last_tau = out.tau
+                self._held_steps += n
+                if self._held_steps >= self.hold_steps:
                     self.done.set()
-                break  # the next state's target comes with the next robot step
-            if name == WAITING and self.steps >= self.timeout_steps:
-                self.timed_out = True
+            return cmd
+        if self.done.is_set():
+            return self._between(q)
+        tau = step.command(q, dq, state.imu.rpy[1]).tau
+        self._cmd = cmd = self._torque_cmd(tau)
+        self._last_tau = tau
+        tau_est = (m[0].tau_est, m[1].tau_est, m[2].tau_est)
+        for _ in range(n):  # one row and one step of the state machine per robot step
+            new = step.advance(tau_est)
+            if new == DONE or step.timed_out:
                 self.done.set()
-                break
+            if new is not None or step.timed_out:
+                break  # the next state's target comes with the next robot step
         return cmd

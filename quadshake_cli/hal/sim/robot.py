@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quadshake_cli.hal.recording import STATES, Recording
+from quadshake_cli.hal.recording import Recording, RecordingBuffer
 from quadshake_cli.hal.robot import GraspTimeout, RobotFault, StateListener
 from quadshake_cli.hal.sim.hand import GONE, HOLDING, IDLE, HandParams, VirtualHand
 from quadshake_cli.hal.sim.posture import (
@@ -30,6 +30,7 @@ from quadshake_cli.hal.sim.posture import (
     support_margin,
 )
 from quadshake_cli.hal.sim.world import SimWorld, quat_to_matrix, robots_dir, roll_pitch
+from quadshake_cli.handshake.control_step import ControlStep, StepCommand, WaitPoint
 from quadshake_cli.handshake.controller import cartesian_pd
 from quadshake_cli.handshake.kinematics import HIP_ORIGIN_M
 from quadshake_cli.handshake.params import Handshake
@@ -37,7 +38,6 @@ from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
 from quadshake_cli.handshake.state_machine import (
     DONE,
     RETURNING,
-    SHAKING,
     WAITING,
     HandshakeStateMachine,
 )
@@ -46,7 +46,6 @@ from quadshake_cli.handshake.state_machine import (
 HAND_REST_OFFSET_M = (0.30, -0.05, -0.25)
 #: Control steps between two checks of the base roll (the pitch is checked every step).
 GUARD_STEPS = 10
-_STATE_INDEX = {name: i for i, name in enumerate(STATES)}
 
 
 @dataclass(frozen=True)
@@ -54,17 +53,71 @@ class _ReadyPoint:
     """A wait from the sitting state at the moment the detector has its nominal torques.
 
     key: the settings it depends on; state: PyBullet saveState id; rows: the Recording rows so far;
-    steps: control steps so far; sm_t_s: the state machine's clock (s); nominal: τ_nom (N·m);
-    foot0: the FR foot in the world at the start of the wait (m, where the hand's rest is set).
+    wait: the control step's steps, clock and nominal torques; foot0: the FR foot in the world at
+    the start of the wait (m, where the hand's rest is set).
     """
 
     key: tuple
     state: int
-    rows: tuple
-    steps: int
-    sm_t_s: float
-    nominal: tuple[float, float, float]
+    rows: RecordingBuffer
+    wait: WaitPoint
     foot0: tuple[float, float, float]
+
+
+class _HandContact:
+    """The virtual hand on the FR foot, one control step at a time: where the foot is in the world
+    (trunk COM + R (hip + p − com), m), the hand's force on it, and the hand seen from the leg.
+
+    com_offset: the trunk's centre of mass in the trunk frame (m).
+    """
+
+    def __init__(self, hand: VirtualHand, com_offset) -> None:
+        self.hand = hand
+        hip = HIP_ORIGIN_M["FR"]
+        self._hip_com = (hip[0] - com_offset[0], hip[1] - com_offset[1], hip[2] - com_offset[2])
+        self._z0: float | None = None  # the foot's height on the shake axis at the grasp (m)
+
+    def step(self, t_s: float, pos, quat, cmd: StepCommand) -> tuple:
+        """(force N or None, foot in the world m or None, hand in the leg frame m or None, hand_z m:
+        the person's own intended vertical motion from where the paw was grasped, NaN if none)."""
+        hand = self.hand
+        hstate = hand.state
+        if hstate == GONE or (hstate == IDLE and t_s < hand.reach_start_s):
+            return None, None, None, math.nan
+        px, py, pz = cmd.p
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = _matrix(*quat)
+        hcx, hcy, hcz = self._hip_com
+        bx, by, bz = hcx + px, hcy + py, hcz + pz
+        foot = (
+            pos[0] + r00 * bx + r01 * by + r02 * bz,
+            pos[1] + r10 * bx + r11 * by + r12 * bz,
+            pos[2] + r20 * bx + r21 * by + r22 * bz,
+        )
+        if hstate == HOLDING:
+            # the trunk barely moves: the foot's world velocity is R v
+            vx, vy, vz = cmd.v
+            foot_v = (
+                r00 * vx + r01 * vy + r02 * vz,
+                r10 * vx + r11 * vy + r12 * vz,
+                r20 * vx + r21 * vy + r22 * vz,
+            )
+        else:
+            foot_v = (0.0, 0.0, 0.0)
+        force = hand.step(t_s, foot, foot_v)
+        # hand in the leg frame: p + Rᵀ (x − foot)
+        hxw = hand.x
+        e0, e1, e2 = hxw[0] - foot[0], hxw[1] - foot[1], hxw[2] - foot[2]
+        hand_leg = (
+            px + r00 * e0 + r10 * e1 + r20 * e2,
+            py + r01 * e0 + r11 * e1 + r21 * e2,
+            pz + r02 * e0 + r12 * e1 + r22 * e2,
+        )
+        hand_z = math.nan
+        if hand.state == HOLDING:
+            if self._z0 is None:
+                self._z0 = cmd.z
+            hand_z = self._z0 + hand.ref[2] - hand.anchor[2]
+        return force, foot, hand_leg, hand_z
 
 
 class SimRobot:
@@ -268,48 +321,24 @@ class SimRobot:
     def _run(
         self, handshake: Handshake, on_state: StateListener | None, free_air: bool = False
     ) -> Recording:
+        """Physics around the shared control step (handshake/control_step.py): read the FR joints
+        and the trunk, guard the tilt, command, hold the other legs, apply the hand, step."""
         w = self.world
         pb, cid, body = w.pb, w.cid, w.robot
         ctrl = self.controller
         dt = ctrl.dt_s
         p_nom = self.poses.p_nom
-        pnx, pnz = p_nom[0], p_nom[2]
-        sm = HandshakeStateMachine(handshake, p_nom, ctrl, self.grasp, self.return_s)
-        detector = sm.detector
-        hip = HIP_ORIGIN_M["FR"]
-        com = w.com_offset
-        # foot = trunk COM + R (hip + p − com)
-        hcx, hcy, hcz = hip[0] - com[0], hip[1] - com[1], hip[2] - com[2]
-        joints = w.joints
-        calf = w.calf_link["FR"]
-        torque_mode, world_frame = pb.TORQUE_CONTROL, pb.WORLD_FRAME
-        get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
-        get_pose = pb.getBasePositionAndOrientation
-        apply_force, step_sim = pb.applyExternalForce, pb.stepSimulation
-        roll0, pitch0 = self.sit_attitude or (0.0, 0.0)
-        tilt_limit = self.tilt_limit_rad
-        stop = self._stop
-        sin, cos, atan2, asin = math.sin, math.cos, math.atan2, math.asin
-        timeout_steps = round(self.grasp_timeout_s / dt)
-
-        # where the run starts: the sitting state, or the "waiting, detector ready" snapshot
-        ready = None
-        capture = False
-        if self.restore_between and self._sit_state is not None:
-            ready = self._ready_point()
-            if ready is not None and ready.steps < timeout_steps:
-                w.restore(ready.state)
-            else:
-                ready = None
-                w.restore(self._sit_state)
-                capture = self.ready_snapshot and self._ready is None
-        self.last_start_state = ready.state if ready is not None else self._sit_state
-
+        ready, capture = self._start_point(round(self.grasp_timeout_s / dt))
         if ready is not None:
+            recorder = ready.rows.copy()  # the steps every wait from the sitting state takes
             foot0 = ready.foot0
         else:
+            seconds = self.grasp.settle_s + self.grasp.nominal_window_s + handshake.duration_s
+            recorder = RecordingBuffer(round((seconds + self.return_s + 5.0) / dt), ctrl.rate_hz)
             origin, quat = w.trunk_pose()
             foot0 = self._foot_world(origin, quat, p_nom)
+        sm = HandshakeStateMachine(handshake, p_nom, ctrl, self.grasp, self.return_s)
+        step = ControlStep(sm, recorder, self.grasp_timeout_s, on_state, free_air)
         hand = None
         if self.hand is not None and not free_air:
             rest = (
@@ -319,40 +348,39 @@ class SimRobot:
             )
             hand = VirtualHand(self.hand, rest, dt, self.rng)
         self.last_hand = hand
-
-        rows: list[tuple] = []
-        state = WAITING
-        state_i = _STATE_INDEX[WAITING]
+        contact = None if hand is None else _HandContact(hand, w.com_offset)
         if on_state is not None:
-            on_state(state)
+            on_state(WAITING)
         cued = False
-        step_i = 0
         if ready is not None:
             # the same steps as every run from the sitting state up to the detector's nominal
-            # torques (PyBullet is deterministic after a restore): take them from the snapshot
-            rows.extend(ready.rows)
-            step_i = ready.steps
-            sm.t_s = ready.sm_t_s
-            detector.nominal = ready.nominal
+            # torques (PyBullet is deterministic after a restore): taken from the snapshot
+            step.resume(ready.wait)
             if hand is not None:
-                hand.cue(step_i * dt)
+                hand.cue(step.t_s)
             cued = True
-        first_step = step_i
-        add_row = rows.append
-        hand_z0: float | None = None
-        nan = math.nan
+        first_step = step.steps
+
+        joints = w.joints
+        calf = w.calf_link["FR"]
+        torque_mode, world_frame = pb.TORQUE_CONTROL, pb.WORLD_FRAME
+        get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
+        get_pose = pb.getBasePositionAndOrientation
+        apply_force, step_sim = pb.applyExternalForce, pb.stepSimulation
+        roll0, pitch0 = self.sit_attitude or (0.0, 0.0)
+        tilt_limit = self.tilt_limit_rad
+        stop = self._stop
+        atan2, asin = math.atan2, math.asin
         t_wall0 = time.perf_counter()
         sim0 = self.sim_time_s
         kp_s, kd_s = self.pose_settings.kp_nm_per_rad, self.pose_settings.kd_nms_per_rad
         q_sit, lim = self.poses.paw, GO1_TORQUE_LIMITS_12
         # supporting joints: (index, target rad, torque limit N·m)
         support = tuple((i, q_sit[i], lim[i]) for i in range(3, 12))
-        axis_fixed: tuple[float, float] | None = None
         log = self.command_log
         noise = None
         if self.tau_noise_nm > 0:
             noise = TorqueEstimate(self.tau_noise_nm, self.rng, self.tau_noise_corr_s, dt)
-        wait_target = sm.target()  # constant while waiting
         roll = roll0
         while True:
             if stop.is_set():
@@ -367,7 +395,7 @@ class SimRobot:
             sp = 2.0 * (qw * qy - qz * qx)
             pitch = asin(-1.0 if sp < -1.0 else (1.0 if sp > 1.0 else sp))
             # tilt guard: pitch every step (it is recorded anyway), roll every GUARD_STEPS
-            if step_i % GUARD_STEPS == 0 or abs(pitch - pitch0) > tilt_limit:
+            if step.steps % GUARD_STEPS == 0 or abs(pitch - pitch0) > tilt_limit:
                 roll = atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
             if abs(roll - roll0) > tilt_limit or abs(pitch - pitch0) > tilt_limit:
                 self._damp()
@@ -375,107 +403,47 @@ class SimRobot:
                     f"base tilted {math.degrees(roll - roll0):.1f}° roll, "
                     f"{math.degrees(pitch - pitch0):.1f}° pitch from sitting: the legs are damped"
                 )
-            target = wait_target if state == WAITING else sm.target()
-            p_d = target.p_d
-            out = cartesian_pd(q_fr, dq_fr, p_d, target.stiffness, ctrl)
-            tau = [out.tau[0], out.tau[1], out.tau[2]]
-            tq = out.tau if noise is None else noise.estimate(out.tau)  # what the drivers report
+            cmd = step.command(q_fr, dq_fr, pitch)
+            tau = [cmd.tau[0], cmd.tau[1], cmd.tau[2]]
+            tq = cmd.tau if noise is None else noise.estimate(cmd.tau)  # what the drivers report
             for i, q_t, lm in support:  # posture.joint_pd, inlined: this runs every millisecond
                 s = states[i]
                 t = kp_s * (q_t - s[0]) - kd_s * s[1]
                 tau.append(-lm if t < -lm else (lm if t > lm else t))
-
-            t_s = step_i * dt
-            if axis_fixed is None:
-                ax, az = -sin(pitch), cos(pitch)
-            else:
-                ax, az = axis_fixed
-            p = out.p
-            z_d = ax * (p_d[0] - pnx) + az * (p_d[2] - pnz)
-            z = ax * (p[0] - pnx) + az * (p[2] - pnz)
-            hlx = hly = hlz = hand_z = nan
-            force = foot = None
-            if hand is not None:
-                hstate = hand.state
-                if hstate != GONE and (hstate != IDLE or t_s >= hand.reach_start_s):
-                    px, py, pz = p
-                    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _matrix(qx, qy, qz, qw)
-                    bx, by, bz = hcx + px, hcy + py, hcz + pz
-                    foot = (
-                        pos[0] + r00 * bx + r01 * by + r02 * bz,
-                        pos[1] + r10 * bx + r11 * by + r12 * bz,
-                        pos[2] + r20 * bx + r21 * by + r22 * bz,
-                    )
-                    if hstate == HOLDING:
-                        # the trunk barely moves: the foot's world velocity is R v
-                        vx, vy, vz = out.v
-                        foot_v = (
-                            r00 * vx + r01 * vy + r02 * vz,
-                            r10 * vx + r11 * vy + r12 * vz,
-                            r20 * vx + r21 * vy + r22 * vz,
-                        )
-                    else:
-                        foot_v = (0.0, 0.0, 0.0)
-                    force = hand.step(t_s, foot, foot_v)
-                    if force is not None:
-                        apply_force(body, calf, force, foot, world_frame, physicsClientId=cid)
-                    # hand in the leg frame: p + Rᵀ (x − foot)
-                    hxw = hand.x
-                    e0, e1, e2 = hxw[0] - foot[0], hxw[1] - foot[1], hxw[2] - foot[2]
-                    hlx = px + r00 * e0 + r10 * e1 + r20 * e2
-                    hly = py + r01 * e0 + r11 * e1 + r21 * e2
-                    hlz = pz + r02 * e0 + r12 * e1 + r22 * e2
-                    if hand.state == HOLDING:
-                        # the person's own (intended) vertical motion, from where the paw was grasped
-                        if hand_z0 is None:
-                            hand_z0 = z
-                        hand_z = hand_z0 + hand.ref[2] - hand.anchor[2]
+            force = foot = hand_leg = None
+            hand_z = math.nan
+            if contact is not None:
+                force, foot, hand_leg, hand_z = contact.step(step.t_s, pos, quat, cmd)
+                if force is not None:
+                    apply_force(body, calf, force, foot, world_frame, physicsClientId=cid)
             set_motors(body, joints, torque_mode, forces=tau, physicsClientId=cid)
             step_sim(physicsClientId=cid)
             if log is not None:
                 log.append((tau, force, foot))
-            v = out.v
-            add_row(
-                (
-                    t_s, state_i, p_d[0], p_d[1], p_d[2], p[0], p[1], p[2], v[0], v[1], v[2],
-                    q_fr[0], q_fr[1], q_fr[2], dq_fr[0], dq_fr[1], dq_fr[2], tq[0], tq[1], tq[2],
-                    hlx, hly, hlz, z_d, z, hand_z, pitch,
-                )
-            )  # fmt: skip
-            step_i += 1
 
-            if free_air and detector.ready:
-                detector.tripped = True  # free air: start as if grasped
-            new = sm.advance(tq, pitch)
-            if not cued and detector.ready:
+            new = step.advance(tq, hand_leg, hand_z)
+            if not cued and step.armed:
                 if hand is not None:
-                    hand.cue(step_i * dt)
+                    hand.cue(step.t_s)
                 cued = True
                 if capture:
-                    self._capture_ready(rows, step_i, sm.t_s, detector.nominal, foot0)
+                    self._capture_ready(recorder, step.wait_point(), foot0)
                     capture = False
-            if new != state:
-                if new == SHAKING:
-                    axis_fixed = (-sin(sm.pitch_rad), cos(sm.pitch_rad))
-                elif new == RETURNING and hand is not None:
-                    hand.robot_stopped(step_i * dt)
-                state = new
-                state_i = _STATE_INDEX.get(state, state_i)
-                if on_state is not None:
-                    on_state(state)
-                if state == DONE:
-                    break
-            if state == WAITING and step_i >= timeout_steps:
-                self.sim_time_s = sim0 + (step_i - first_step) * dt
+            if new == RETURNING and hand is not None:
+                hand.robot_stopped(step.t_s)
+            elif new == DONE:
+                break
+            if step.timed_out:
+                self.sim_time_s = sim0 + (step.steps - first_step) * dt
                 error = GraspTimeout(
                     f"no grasp detected in {self.grasp_timeout_s:g} s of waiting "
                     f"({self.grasp.detector} rule); the paw is at its waiting pose"
                 )
-                error.recording = _recording(rows, None, ctrl.rate_hz, {"backend": "sim"})  # type: ignore[attr-defined]
+                error.recording = recorder.recording(None, {"backend": "sim"})  # type: ignore[attr-defined]
                 raise error
-            if self.realtime and step_i % 20 == 0:
-                self._pace(t_wall0, (step_i - first_step) * dt)
-        self.sim_time_s = sim0 + (step_i - first_step) * dt
+            if self.realtime and step.steps % 20 == 0:
+                self._pace(t_wall0, (step.steps - first_step) * dt)
+        self.sim_time_s = sim0 + (step.steps - first_step) * dt
         meta = {
             "backend": "sim",
             "handshake": handshake.as_dict(),
@@ -488,7 +456,24 @@ class SimRobot:
             meta["hand"] = hand.params.as_dict()
             meta["hand_grasp_s"] = hand.grasp_s
             meta["hand_release_s"] = hand.release_s
-        return _recording(rows, sm.grasp_s, ctrl.rate_hz, meta)
+        return recorder.recording(sm.grasp_s, meta)
+
+    def _start_point(self, timeout_steps: int) -> tuple[_ReadyPoint | None, bool]:
+        """Restore the state this handshake starts from: the "waiting, detector ready" snapshot
+        when one matches, else the sitting state (restore_between), else where the robot is.
+        The snapshot (None if not used) and whether to capture one during this run."""
+        ready = None
+        capture = False
+        if self.restore_between and self._sit_state is not None:
+            ready = self._ready_point()
+            if ready is not None and ready.wait.steps < timeout_steps:
+                self.world.restore(ready.state)
+            else:
+                ready = None
+                self.world.restore(self._sit_state)
+                capture = self.ready_snapshot and self._ready is None
+        self.last_start_state = ready.state if ready is not None else self._sit_state
+        return ready, capture
 
     def _ready_key(self) -> tuple:
         """What the steps up to the detector's nominal torques depend on (besides the sit state)."""
@@ -502,16 +487,10 @@ class SimRobot:
             return None
         return ready
 
-    def _capture_ready(self, rows: list[tuple], steps: int, sm_t_s: float, nominal, foot0) -> None:
-        """Snapshot the world as the detector gets its nominal torques (after `steps` steps)."""
+    def _capture_ready(self, rows: RecordingBuffer, wait: WaitPoint, foot0) -> None:
+        """Snapshot the world as the detector gets its nominal torques (at ``wait``)."""
         self._ready = _ReadyPoint(
-            key=self._ready_key(),
-            state=self.world.save(),
-            rows=tuple(rows),
-            steps=steps,
-            sm_t_s=sm_t_s,
-            nominal=tuple(nominal),
-            foot0=foot0,
+            key=self._ready_key(), state=self.world.save(), rows=rows.copy(), wait=wait, foot0=foot0
         )
 
     def _foot_world(self, origin, quat, p_leg) -> tuple[float, float, float]:
@@ -580,26 +559,3 @@ def _matrix(x: float, y: float, z: float, w: float) -> tuple[float, ...]:
         2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
         2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y),
     )  # fmt: skip
-
-
-def _recording(rows: list[tuple], grasp_s: float | None, rate_hz: float, meta: dict) -> Recording:
-    """Columns of the per-step rows (layout of SimRobot._run) as a Recording."""
-    a = np.array(rows, dtype=float).reshape(-1, 27)
-    return Recording(
-        t=a[:, 0].copy(),
-        state=a[:, 1].astype(np.int8),
-        p_d=a[:, 2:5].copy(),
-        p=a[:, 5:8].copy(),
-        v=a[:, 8:11].copy(),
-        q=a[:, 11:14].copy(),
-        dq=a[:, 14:17].copy(),
-        tau=a[:, 17:20].copy(),
-        hand=a[:, 20:23].copy(),
-        z_d=a[:, 23].copy(),
-        z=a[:, 24].copy(),
-        hand_z=a[:, 25].copy(),
-        pitch=a[:, 26].copy(),
-        grasp_s=grasp_s,
-        rate_hz=rate_hz,
-        meta=meta,
-    )
