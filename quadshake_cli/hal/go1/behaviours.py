@@ -194,6 +194,7 @@ class PawBehaviour:
             tau = self._last_tau
             fr = [MotorCmd(MODE_SERVO, q[i], 0.0, tau[i], self.kp, self.kd) for i in range(3)]
             self._hold_cmd = LowCmd(fr + list(self.support))
+            self._cmd = self._hold_cmd  # a stale state repeats the hold, not the last torque
         return self._hold_cmd
 
     def _torque_cmd(self, tau: tuple[float, float, float]) -> LowCmd:

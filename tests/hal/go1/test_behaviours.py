@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import pytest
 
 from quadshake_cli.hal.go1.behaviours import FROZEN_TICKS, Glide, PawBehaviour, RobotSteps
-from quadshake_cli.hal.go1.wire import LowState, MotorState
+from quadshake_cli.hal.go1.wire import Imu, LowState, MotorState
 from quadshake_cli.hal.recording import RecordingBuffer
 from quadshake_cli.handshake.params import Handshake
 from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
@@ -68,3 +69,67 @@ def test_the_handshake_advances_on_robot_time_and_repeats_on_stale_states() -> N
     assert rec.t[-1] == pytest.approx(4 * controller.dt_s)
     moved = paw(replace(state(505), motors=state(505, q=(-0.1, 0.25, -1.9)).motors), 0.003)
     assert moved is not first and moved.motors[0].kp == 0.0  # torque mode, recomputed
+
+
+STRAIGHT = (0.0, 0.0, 0.0)  # the FR leg straight down: foot (0, −0.08, −0.426) m, by hand
+P_ABOVE = (0.0, -0.08, -0.40)  # 26 mm above it
+FAST = GraspSettings(settle_s=0.002, nominal_window_s=0.002, debounce_s=0.001)
+
+
+def leg_state(tick: int, tau_est=(0.5, -1.0, 0.25), pitch: float = -0.5) -> LowState:
+    motors = tuple(MotorState(0x0A, 0.0, 0.0, 0.0, tau_est[i % 3], 40) for i in range(12))
+    return LowState(motors=motors + (MotorState(),) * 8, imu=Imu(rpy=(0.0, pitch, 0.0)), tick=tick)
+
+
+def paw_handshake(timeout_s: float = 60.0) -> tuple[PawBehaviour, RecordingBuffer]:
+    controller = ControllerSettings()
+    handshake = Handshake(amplitude_cm=5.0, frequency_hz=2.5, stiffness=120.0, duration_s=0.004)
+    sm = HandshakeStateMachine(handshake, P_ABOVE, controller, FAST, 0.003)
+    buffer = RecordingBuffer(4, 1000.0)  # grows as needed
+    paw = PawBehaviour(controller, P_ABOVE, PAW_Q * 4, 100.0, 2.0, machine=sm, buffer=buffer,
+                       timeout_s=timeout_s)  # fmt: skip
+    return paw, buffer
+
+
+def test_the_paw_sends_the_control_steps_torques_and_records_the_measured_ones() -> None:
+    paw, buffer = paw_handshake()
+    cmd = paw(leg_state(10), 0.0)
+    # waiting k = 200 N/m at rest: F = (0, 0, 5.2) N, τ = Jᵀ F = (−0.08·5.2, 0, 0) N·m
+    fr = cmd.motors[:3]
+    assert [m.tau for m in fr] == pytest.approx([-0.416, 0.0, 0.0], abs=1e-12)
+    assert all(m.kp == 0.0 and m.kd == 0.0 for m in fr)  # pure torque
+    assert cmd.motors[3].kp == 100.0 and cmd.motors[3].q == PAW_Q[0]  # the support's joint PD
+    rec = buffer.recording(None)
+    assert rec.tau[0].tolist() == [0.5, -1.0, 0.25]  # tauEst, as the drivers report it
+    assert rec.p[0] == pytest.approx((0.0, -0.08, -0.426), abs=1e-15)
+    assert rec.z[0] == pytest.approx(-0.026 * math.cos(0.5), abs=1e-15)
+    assert math.isnan(rec.hand[0, 0]) and rec.pitch[0] == -0.5
+
+
+def test_a_handshake_reports_its_states_then_holds_the_paw_even_on_stale_states() -> None:
+    paw, buffer = paw_handshake()
+    tick = 10
+    while not paw.done.is_set():
+        armed = paw.step.armed
+        paw(leg_state(tick, (1.0, -2.0, 0.25) if armed else (0.5, -1.0, 0.25)), 0.0)
+        tick += 1
+    events = []
+    while not paw.events.empty():
+        events.append(paw.events.get())
+    assert events == ["shaking", "returning", "done"]
+    assert buffer.recording(paw.machine.grasp_s).state.tolist() == [0] * 5 + [1] * 4 + [2] * 3
+    assert paw.machine.grasp_s == pytest.approx(0.005) and not paw.timed_out
+    s = leg_state(tick)
+    hold = paw(s, 0.0)
+    assert hold.motors[0].kp == 100.0  # done: joint PD holds the paw where it is
+    assert paw(s, 0.001) is hold  # a stale state repeats the hold, not the last torque command
+    assert buffer.n == 12  # nothing more is recorded
+
+
+def test_a_wait_without_a_grasp_times_out_on_robot_time() -> None:
+    paw, buffer = paw_handshake(timeout_s=0.010)
+    paw(leg_state(100), 0.0)
+    paw(leg_state(105), 0.0)  # 5 ms of robot time in one state
+    assert not paw.done.is_set() and buffer.n == 6
+    paw(leg_state(110), 0.0)
+    assert paw.timed_out and paw.done.is_set() and buffer.n == 10
