@@ -78,6 +78,21 @@ def test_free_air_tracking_at_k200(robot: SimRobot, frequency: float, minimum: f
     assert freq == pytest.approx(frequency, rel=0.02)
 
 
+def test_a_handshake_reports_its_states_and_shakes_on_the_axis_of_the_grasp(
+    robot: SimRobot,
+) -> None:
+    events: list[str] = []
+    rec = robot.perform_free_air(Handshake(4.0, 2.0, 200.0), on_state=events.append)
+    assert events == ["waiting", "shaking", "returning", "done"]
+    shaking = rec.window("shaking")
+    t = rec.t[shaking] - rec.t[shaking][0]
+    # the commanded foot on the frozen shake axis is exactly z = a·sin(2πft), while the trunk's
+    # pitch (recorded per step) moves under the shake
+    np.testing.assert_allclose(rec.z_d[shaking], 0.04 * np.sin(2 * np.pi * 2.0 * t), atol=1e-12)
+    assert np.ptp(rec.pitch[shaking]) > 1e-4
+    assert rec.grasp_s == pytest.approx(rec.t[shaking][0])
+
+
 def test_virtual_hand_grasp_trips_the_paper_rule_within_100_ms(robot: SimRobot) -> None:
     for seed in (1, 2, 3):
         robot.hand = HandParams.sample(np.random.default_rng(seed))
