@@ -25,6 +25,7 @@ from typing import NamedTuple, Protocol
 from quadshake_cli.handshake.controller import cartesian_pd
 from quadshake_cli.handshake.kinematics import Vec3
 from quadshake_cli.handshake.state_machine import SHAKING, WAITING, HandshakeStateMachine
+from quadshake_cli.handshake.trajectory import height_on_axis
 from quadshake_cli.records.recording import STATES
 
 _STATE_INDEX = {name: i for i, name in enumerate(STATES)}
@@ -91,7 +92,9 @@ class ControlStep:
         self.timed_out = False
         self.state = machine.state
         self._state_index = _STATE_INDEX[self.state]
-        self._axis: tuple[float, float] | None = None
+        self._axis_pitch: float | None = (
+            None  # the grasp's pitch (rad), from the first shaking step
+        )
         self._wait_target = machine.target()  # constant while waiting
         self._row: tuple | None = None
 
@@ -111,15 +114,11 @@ class ControlStep:
         target = self._wait_target if self.state == WAITING else sm.target()
         p_d = target.p_d
         out = cartesian_pd(q, dq, p_d, target.stiffness, sm.controller)
-        if self._axis is None:
-            ax, az = -math.sin(pitch_rad), math.cos(pitch_rad)
-        else:
-            ax, az = self._axis
-        p, p_nom = out.p, sm.p_nom
-        z_d = ax * (p_d[0] - p_nom[0]) + az * (p_d[2] - p_nom[2])
-        z = ax * (p[0] - p_nom[0]) + az * (p[2] - p_nom[2])
-        self._row = (p_d, p, out.v, q, dq, z_d, z, pitch_rad)
-        return StepCommand(out.tau, p_d, p, out.v, z)
+        axis = pitch_rad if self._axis_pitch is None else self._axis_pitch
+        z_d = height_on_axis(p_d, sm.p_nom, axis)
+        z = height_on_axis(out.p, sm.p_nom, axis)
+        self._row = (p_d, out.p, out.v, q, dq, z_d, z, pitch_rad)
+        return StepCommand(out.tau, p_d, out.p, out.v, z)
 
     def advance(
         self, tau_est: Vec3, hand: Vec3 | None = None, hand_z: float = math.nan
@@ -148,7 +147,7 @@ class ControlStep:
                 self.timed_out = True
             return None
         if new == SHAKING:
-            self._axis = (-math.sin(sm.pitch_rad), math.cos(sm.pitch_rad))
+            self._axis_pitch = sm.pitch_rad
         self.state = new
         self._state_index = _STATE_INDEX.get(new, self._state_index)
         if self.on_state is not None:

@@ -404,7 +404,7 @@ class SimRobot:
                     f"{math.degrees(pitch - pitch0):.1f}° pitch from sitting: the legs are damped"
                 )
             cmd = step.command(q_fr, dq_fr, pitch)
-            tau = [cmd.tau[0], cmd.tau[1], cmd.tau[2]]
+            tau = list(cmd.tau)  # FR, then the supporting legs
             tq = cmd.tau if noise is None else noise.estimate(cmd.tau)  # what the drivers report
             for i, q_t, lm in support:  # posture.joint_pd, inlined: this runs every millisecond
                 s = states[i]
