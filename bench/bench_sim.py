@@ -93,25 +93,33 @@ def speed(repeats: int) -> dict[str, float]:
 
 def shortcut(repeats: int) -> dict[str, float]:
     """Wall s per handshake with restore_between, without and with the ready snapshot (same
-    person, same handshake, interleaved), and the Recording length."""
+    person, same handshake, interleaved), the CPU s of the latter, and the Recording length."""
     handshake = Handshake(3.5, 1.53, 115.0)
     robots = {
         flag: SimRobot(hand=HandParams(), seed=0, restore_between=True, ready_snapshot=flag)
         for flag in (False, True)
     }
     times: dict[bool, list[float]] = {False: [], True: []}
+    cpu: list[float] = []
     for r in robots.values():
         r.prepare()
         r.perform(handshake)  # the first one takes the snapshot
     for _ in range(repeats):
         for flag, r in robots.items():
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             rec = r.perform(handshake)
             times[flag].append(time.perf_counter() - t0)
+            if flag:
+                cpu.append(time.process_time() - c0)
     for r in robots.values():
         r.close()
     med = statistics.median
-    return {"full_s": med(times[False]), "snapshot_s": med(times[True]), "rec_s": len(rec) / 1000}
+    return {
+        "full_s": med(times[False]),
+        "snapshot_s": med(times[True]),
+        "snapshot_cpu_s": med(cpu),
+        "rec_s": len(rec) / 1000,
+    }
 
 
 def posture(count: int, seed: int) -> dict[str, float]:
@@ -193,6 +201,8 @@ def main(argv: list[str] | None = None) -> int:
     ):
         verdict = "meets" if rtf >= RTF_TARGET else "MISSES"
         print(f"real-time factor, {what}: {rtf:.1f}   target {RTF_TARGET:g}: {verdict}")
+    # on a shared machine the wall clock counts other jobs' time too; the CPU clock does not
+    print(f"  the same on the CPU clock: {c['rec_s'] / c['snapshot_cpu_s']:.1f}")
     ratio = s["loop_cpu"] / s["raw_cpu"]
     verdict = "meets" if ratio >= RATIO_TARGET else "MISSES"
     print(f"ratio to raw stepping (CPU): {ratio:.2f}   target {RATIO_TARGET:g}: {verdict}")

@@ -1,8 +1,11 @@
 """`SimRobot`: the `Robot` interface on PyBullet, with an optional virtual hand.
 
-The FR leg runs the shared handshake core (state machine → Cartesian PD → grasp detector on the
-commanded torques, which PyBullet does not report in torque mode); the other legs hold the sitting
-pose under joint PD. Everything steps at the controller's rate (1 kHz).
+The FR leg runs the shared control step (handshake/control_step.py: state machine → Cartesian PD
+→ record row → grasp detector), fed the commanded torques as the drivers' estimate, since PyBullet
+does not report torques in torque mode (or a noisy, quantized estimate of them, TorqueEstimate).
+This module keeps the physics around it: stepping PyBullet, the other legs holding the sitting pose
+under joint PD, the virtual hand on the foot, the tilt guard, and the "ready point" snapshot that
+skips the identical first seconds of every wait. Everything steps at the controller's rate (1 kHz).
 """
 
 from __future__ import annotations
