@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from quadshake_cli.records.recording import (
+    CLOCK_COLUMNS,
     COLUMNS,
     SCALAR_COLUMNS,
     STATES,
@@ -21,7 +22,15 @@ from quadshake_cli.records.recording import (
     Recording,
 )
 
-__all__ = ["COLUMNS", "SCALAR_COLUMNS", "STATES", "VECTOR_COLUMNS", "Recording", "RecordingBuffer"]
+__all__ = [
+    "CLOCK_COLUMNS",
+    "COLUMNS",
+    "SCALAR_COLUMNS",
+    "STATES",
+    "VECTOR_COLUMNS",
+    "Recording",
+    "RecordingBuffer",
+]
 
 _NAN = math.nan
 #: first column of each vector and the column of each scalar in a row (the order of COLUMNS)
@@ -39,6 +48,7 @@ class RecordingBuffer:
         self.rate_hz = rate_hz
         self.n = 0
         self._rows = np.empty((max(1, int(capacity)), len(COLUMNS)))
+        self._clock: np.ndarray | None = None  # (rows, 2): CLOCK_COLUMNS, once stamped
 
     def append(
         self,
@@ -74,15 +84,28 @@ class RecordingBuffer:
         )  # fmt: skip
         self.n = i + 1
 
+    def stamp(self, robot_tick_ms: int, host_s: float) -> None:
+        """The measured clocks of the last row appended: the robot's tick (ms) of the state it
+        was computed from and the host's clock then (s); a buffer never stamped has no clock."""
+        if self._clock is None:
+            self._clock = np.full((self._rows.shape[0], len(CLOCK_COLUMNS)), np.nan)
+        self._clock[self.n - 1] = (robot_tick_ms, host_s)
+
     def _grow(self) -> None:
         rows = np.empty((2 * self._rows.shape[0], self._rows.shape[1]))
         rows[: self.n] = self._rows[: self.n]
         self._rows = rows
+        if self._clock is not None:
+            clock = np.full((rows.shape[0], len(CLOCK_COLUMNS)), np.nan)
+            clock[: self.n] = self._clock[: self.n]
+            self._clock = clock
 
     def copy(self) -> RecordingBuffer:
         """A new buffer holding the same rows (and as much room)."""
         other = RecordingBuffer(self._rows.shape[0], self.rate_hz)
         other._rows[: self.n] = self._rows[: self.n]
+        if self._clock is not None:
+            other._clock = self._clock.copy()
         other.n = self.n
         return other
 
@@ -97,4 +120,5 @@ class RecordingBuffer:
             grasp_s=grasp_s,
             rate_hz=self.rate_hz,
             meta=dict(meta or {}),
+            clock=None if self._clock is None else self._clock[: self.n].copy(),
         )

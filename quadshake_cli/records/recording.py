@@ -7,7 +7,10 @@ vertical seen in the leg frame, (−sin θ, 0, cos θ) for the body pitch θ; ``
 ``hand_z_m`` are the commanded foot, measured foot and the hand's own motion projected on it,
 relative to the nominal paw position. Hand columns are NaN where the hand is not known (a real
 robot). The CSV: a header of COLUMNS, then one row per sample, floats to 7 significant digits,
-NaN as ``nan``; ``pandas.read_csv(path)`` reads it back.
+NaN as ``nan``; ``pandas.read_csv(path)`` reads it back. A recording of a real-time backend (go1)
+ends each row with CLOCK_COLUMNS: the robot's ``LowState.tick`` (ms, an integer) of the state the
+row was computed from, and the host's monotonic clock then (s since the control loop started, to
+the µs, the clock of the raw log's ``host_s``); ``t_s`` itself counts control periods of robot time.
 """
 
 from __future__ import annotations
@@ -39,6 +42,8 @@ COLUMNS = (
     *SCALAR_COLUMNS.values(),
 )
 HAND_COLUMNS = VECTOR_COLUMNS["hand"]
+#: optional, last: the measured clocks of a real-time backend (see the module)
+CLOCK_COLUMNS = ("robot_tick_ms", "host_s")
 
 
 @dataclass
@@ -47,7 +52,8 @@ class Recording:
 
     t: s since the robot started waiting for the grasp; state: index into STATES per step;
     p_d, p, v, q, dq, tau, hand: (n, 3) arrays; z_d, z, hand_z, pitch: (n,) arrays;
-    grasp_s: time of grasp detection (s, on the same clock as t), None if none was detected.
+    grasp_s: time of grasp detection (s, on the same clock as t), None if none was detected;
+    clock: None, or (n, 2) per step: the robot's tick (ms) and the host's clock (s), CLOCK_COLUMNS.
     """
 
     t: np.ndarray
@@ -66,6 +72,7 @@ class Recording:
     grasp_s: float | None = None
     rate_hz: float = 1000.0
     meta: dict = field(default_factory=dict)
+    clock: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.t.shape[0])
@@ -88,7 +95,11 @@ class Recording:
             for i, col in enumerate(cols):
                 data[col] = values[:, i]
         data.update({col: getattr(self, name) for name, col in SCALAR_COLUMNS.items()})
-        return pd.DataFrame(data, columns=list(COLUMNS))
+        columns = list(COLUMNS)
+        if self.clock is not None:
+            data.update({col: self.clock[:, i] for i, col in enumerate(CLOCK_COLUMNS)})
+            columns += CLOCK_COLUMNS
+        return pd.DataFrame(data, columns=columns)
 
     def csv_text(self) -> str:
         """The CSV (see the module): a header of COLUMNS, then one row per sample."""
@@ -97,10 +108,13 @@ class Recording:
             values = getattr(self, name)
             columns += [values[:, 0], values[:, 1], values[:, 2]]
         columns += [getattr(self, name) for name in SCALAR_COLUMNS]
+        header, row = list(COLUMNS), "%.7g,%s," + ",".join(["%.7g"] * (len(COLUMNS) - 2))
+        if self.clock is not None:  # the tick exactly (u32 ms), the host clock to the µs
+            columns += [self.clock[:, 0], self.clock[:, 1]]
+            header, row = header + list(CLOCK_COLUMNS), row + ",%d,%.6f"
         table = np.column_stack(columns).tolist()
         states = np.asarray(STATES)[self.state].tolist()
-        row = "%.7g,%s," + ",".join(["%.7g"] * (len(COLUMNS) - 2))
-        lines = [",".join(COLUMNS)]
+        lines = [",".join(header)]
         lines += [row % (r[0], state, *r[1:]) for r, state in zip(table, states, strict=True)]
         return "\n".join(lines) + "\n"
 
@@ -120,7 +134,9 @@ class Recording:
             grasp_s = float(frame["t_s"].to_numpy()[np.argmax(state == 1)])
         vectors = {n: frame[list(c)].to_numpy(dtype=float) for n, c in VECTOR_COLUMNS.items()}
         scalars = {n: frame[c].to_numpy(dtype=float) for n, c in SCALAR_COLUMNS.items()}
+        has_clock = all(c in frame.columns for c in CLOCK_COLUMNS)
         return cls(
+            clock=frame[list(CLOCK_COLUMNS)].to_numpy(dtype=float) if has_clock else None,
             t=frame["t_s"].to_numpy(dtype=float),
             state=state,
             grasp_s=grasp_s,

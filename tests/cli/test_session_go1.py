@@ -84,6 +84,10 @@ def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
         assert shaking == 600  # 0.6 s at 1 kHz, grasp detected from tauEst over UDP
         assert np.all(np.abs(frame[["tau_hip_nm", "tau_thigh_nm"]].to_numpy()) <= 23.7)
         assert np.all(np.abs(frame["tau_calf_nm"].to_numpy()) <= 35.55)
+        # measured time: the robot's tick and the host's clock, one row per ms of robot time
+        tick, host_s = frame["robot_tick_ms"].to_numpy(), frame["host_s"].to_numpy()
+        assert np.all(np.diff(tick) >= 0) and np.all(np.diff(host_s) >= 0)
+        assert abs((tick[-1] - tick[0]) - (len(frame) - 1)) <= 0.01 * len(frame) + 2
     # the emulator checked every command: none malformed, none beyond the limits
     assert code == 130 and ", 0 rejected, 0 beyond limits," in final
     # the raw log of the control loop lies beside the recordings, one line of numpy to read

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+import pytest
 
 from quadshake_cli.analysis.handshake_metrics import read_recording as metrics_reader
 from quadshake_cli.records.recording import (
@@ -80,3 +81,27 @@ def test_a_file_without_the_state_is_read_whole(tmp_path):
     path.write_text("t_s,z_m\n0,1\n0.001,2\n")
     assert state_window(path.read_bytes(), "shaking") is None
     assert list(read_recording(path)["z_m"]) == [1, 2]
+
+
+def test_a_real_time_recording_keeps_the_robot_tick_and_the_host_clock(tmp_path):
+    """A go1 recording's rows end with the measured clocks: the robot's u32 tick exactly (a 7-digit
+    float would round 4 000 123 456 ms to 4 000 123 000) and the host's clock to the µs."""
+    rec = toy_recording()
+    n = len(rec)
+    ticks = 4_000_123_456 + np.arange(n)
+    rec.clock = np.column_stack([ticks, 3600.0 + 0.0011 * np.arange(n)])
+    path = tmp_path / "go1.csv"
+    write_recording(path, rec)
+    header = path.read_text().splitlines()[0].split(",")
+    assert header == [*COLUMNS, "robot_tick_ms", "host_s"]
+    frame = read_recording(path, window=None)
+    assert frame["robot_tick_ms"].tolist() == ticks.tolist()
+    assert frame["host_s"].tolist() == pytest.approx(
+        (3600.0 + 0.0011 * np.arange(n)).tolist(), abs=5e-7
+    )
+    back = Recording.from_frame(pd.read_csv(path))
+    assert back.clock is not None and back.clock[-1, 0] == ticks[-1]
+    # a recording without clocks (the simulator's) is written as before: COLUMNS only
+    write_recording(tmp_path / "sim.csv", toy_recording())
+    assert (tmp_path / "sim.csv").read_text().splitlines()[0] == ",".join(COLUMNS)
+    assert Recording.from_frame(pd.read_csv(tmp_path / "sim.csv")).clock is None

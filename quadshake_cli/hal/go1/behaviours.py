@@ -236,6 +236,7 @@ class PawBehaviour:
         tau_est = (m[0].tau_est, m[1].tau_est, m[2].tau_est)
         for _ in range(n):  # one row and one step of the state machine per robot step
             new = step.advance(tau_est)
+            self.buffer.stamp(state.tick, t_s)  # the row's measured clocks
             if new == DONE or step.timed_out:
                 self.done.set()
             if new is not None or step.timed_out:

@@ -342,7 +342,7 @@ class _Supervisor:
             period = 0.0 if self._last_tick_s is None else t - self._last_tick_s
             self._last_tick_s = t
             self.raw_log.add(
-                t, period, loop.last_new, loop.safety.fault is not None, loop.link.last_state,
+                t - loop.t0_s, period, loop.last_new, loop.safety.fault is not None, loop.link.last_state,
                 loop.last_sent,
             )  # fmt: skip
         while True:

@@ -23,7 +23,7 @@ from quadshake_cli.hal.go1.wire import N_JOINTS, LowCmd, LowState
 
 RAW_DTYPE = np.dtype(
     [
-        ("host_s", "<f8"),  # s, time.perf_counter() in the control process when the tick began
+        ("host_s", "<f8"),  # s since the control loop started (perf_counter), when the tick began
         ("tick", "<u4"),  # the robot's LowState.tick (ms counter)
         ("period_s", "<f4"),  # s since the previous tick of the loop
         ("new_state", "u1"),  # 1: a LowState arrived during this tick

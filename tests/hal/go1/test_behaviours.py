@@ -148,6 +148,14 @@ def test_a_handshake_reports_its_states_then_holds_the_paw_even_on_stale_states(
     assert buffer.n == 12  # nothing more is recorded
 
 
+def test_each_row_keeps_the_robot_tick_and_the_host_time_it_was_computed_at() -> None:
+    paw, buffer = paw_handshake()
+    paw(leg_state(100), 0.25)
+    paw(leg_state(103), 0.2513)  # 3 ms of robot time seen at once: 3 rows from that state
+    clock = buffer.recording(None).clock
+    assert clock.tolist() == [[100, 0.25], [103, 0.2513], [103, 0.2513], [103, 0.2513]]
+
+
 def test_a_wait_without_a_grasp_times_out_on_robot_time() -> None:
     paw, buffer = paw_handshake(timeout_s=0.010)
     paw(leg_state(100), 0.0)
