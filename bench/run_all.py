@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-ORDER = ("cli", "learning", "sim", "grasp", "go1", "session", "analysis", "simulate")
+ORDER = ("cli", "learning", "sim", "grasp", "go1", "go1_session", "session", "analysis", "simulate")
 
 
 def main() -> int:
