@@ -41,14 +41,30 @@ _SCALAR_AT = {name: 2 + 3 * len(VECTOR_COLUMNS) + i for i, name in enumerate(SCA
 class RecordingBuffer:
     """Preallocated storage a control loop fills one step at a time.
 
-    capacity: rows before the first growth (it doubles when full); rate_hz: the control rate.
+    capacity: rows before the first growth (it doubles when full); rate_hz: the control rate;
+    realtime: for a real-time loop, which must allocate nothing once it runs: the measured clocks'
+    columns are allocated too, and every page is touched now (not by the first rows).
     """
 
-    def __init__(self, capacity: int, rate_hz: float = 1000.0) -> None:
+    def __init__(self, capacity: int, rate_hz: float = 1000.0, realtime: bool = False) -> None:
         self.rate_hz = rate_hz
         self.n = 0
         self._rows = np.empty((max(1, int(capacity)), len(COLUMNS)))
         self._clock: np.ndarray | None = None  # (rows, 2): CLOCK_COLUMNS, once stamped
+        if realtime:
+            self._rows.fill(0.0)
+            self._clock = np.full((self._rows.shape[0], len(CLOCK_COLUMNS)), np.nan)
+        self._stamped = False
+
+    @property
+    def capacity(self) -> int:
+        """Rows it holds before it must grow."""
+        return int(self._rows.shape[0])
+
+    def clear(self) -> None:
+        """Empty, keeping the memory (the next rows overwrite the old ones)."""
+        self.n = 0
+        self._stamped = False
 
     def append(
         self,
@@ -90,6 +106,7 @@ class RecordingBuffer:
         if self._clock is None:
             self._clock = np.full((self._rows.shape[0], len(CLOCK_COLUMNS)), np.nan)
         self._clock[self.n - 1] = (robot_tick_ms, host_s)
+        self._stamped = True
 
     def _grow(self) -> None:
         rows = np.empty((2 * self._rows.shape[0], self._rows.shape[1]))
@@ -106,6 +123,7 @@ class RecordingBuffer:
         other._rows[: self.n] = self._rows[: self.n]
         if self._clock is not None:
             other._clock = self._clock.copy()
+        other._stamped = self._stamped
         other.n = self.n
         return other
 
@@ -120,5 +138,5 @@ class RecordingBuffer:
             grasp_s=grasp_s,
             rate_hz=self.rate_hz,
             meta=dict(meta or {}),
-            clock=None if self._clock is None else self._clock[: self.n].copy(),
+            clock=self._clock[: self.n].copy() if self._stamped else None,
         )

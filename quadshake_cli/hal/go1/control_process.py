@@ -63,7 +63,8 @@ class ControlConfig:
     rate_hz: 1000 or 500; realtime: ask for real-time scheduling; cpu: CPU to pin to under
     SCHED_FIFO (None: the last one); exit_damping_s: s of damping sent after the session process
     is gone or asked to close, before the process exits; raw_log_path: where the raw log of
-    every tick goes (rawlog.py; None: no raw log).
+    every tick goes (rawlog.py; None: no raw log); recording_s: s of recording the process
+    allocates before its loop starts (two buffers, used in turn; a longer handshake grows one).
     """
 
     address: RobotAddress
@@ -77,6 +78,7 @@ class ControlConfig:
     cpu: int | None = None
     exit_damping_s: float = 0.5
     raw_log_path: str | None = None
+    recording_s: float = 75.0
 
 
 @dataclass(frozen=True)
@@ -195,8 +197,31 @@ def _mlockall() -> bool:
 # --------------------------------------------------------------------- the control process side
 
 
-def _build(spec, controller: ControllerSettings, rate_hz: float):
-    """The behaviour (behaviours.py) a spec describes."""
+class RecordingBuffers:
+    """The handshakes' recording buffers, allocated once before the loop starts, used in turn.
+
+    Allocating one per handshake inside the loop would stall it: with mlockall every page of a
+    minute's buffer (≈ 15 MB) is locked in at allocation, 8–11 ms with the interpreter held (the
+    watchdog is 20 ms). Two, in turn: the previous handshake's rows are still being copied into its
+    result by the sending thread while the next one starts."""
+
+    def __init__(self, seconds: float, rate_hz: float, count: int = 2) -> None:
+        from quadshake_cli.hal.recording import RecordingBuffer
+
+        rows = max(1, round(seconds * rate_hz))
+        self.buffers = [RecordingBuffer(rows, rate_hz, realtime=True) for _ in range(count)]
+        self._next = 0
+
+    def take(self):
+        """The next buffer, emptied."""
+        buffer = self.buffers[self._next]
+        self._next = (self._next + 1) % len(self.buffers)
+        buffer.clear()
+        return buffer
+
+
+def _build(spec, controller: ControllerSettings, rate_hz: float, buffers: RecordingBuffers):
+    """The behaviour (behaviours.py) a spec describes (a handshake records into ``buffers``)."""
     from quadshake_cli.hal.go1.behaviours import Glide, PawBehaviour
 
     if isinstance(spec, GlideSpec):
@@ -206,16 +231,14 @@ def _build(spec, controller: ControllerSettings, rate_hz: float):
             controller, spec.p_nom, spec.support, spec.kp, spec.kd, hold_s=spec.hold_s
         )
     if isinstance(spec, HandshakeSpec):
-        from quadshake_cli.hal.recording import RecordingBuffer
         from quadshake_cli.handshake.state_machine import HandshakeStateMachine
 
         sm = HandshakeStateMachine(
             spec.handshake, spec.p_nom, controller, spec.grasp, spec.return_s
         )
-        seconds = spec.timeout_s + spec.handshake.duration_s + spec.return_s + 1.0
-        buffer = RecordingBuffer(round(seconds * rate_hz), rate_hz)
         return PawBehaviour(
-            controller, spec.p_nom, spec.support, spec.kp, spec.kd, machine=sm, buffer=buffer,
+            controller, spec.p_nom, spec.support, spec.kp, spec.kd, machine=sm,
+            buffer=buffers.take(),
             timeout_s=spec.timeout_s,
         )  # fmt: skip
     raise TypeError(f"unknown behaviour spec {type(spec).__name__}")
@@ -275,6 +298,7 @@ class _Supervisor:
     ) -> None:
         self.loop, self.channel, self.config = loop, channel, config
         self.raw_log = raw_log
+        self.buffers = RecordingBuffers(config.recording_s, loop.rate_hz)  # before the loop runs
         self._last_tick_s: float | None = None
         self.stop_flag = stop_flag  # list: [reason] once the process should end
         self.ppid = os.getppid()
@@ -310,7 +334,7 @@ class _Supervisor:
         loop = self.loop
         if kind == "run":
             _, ident, spec = msg
-            behaviour = _build(spec, self.config.controller, loop.rate_hz)
+            behaviour = _build(spec, self.config.controller, loop.rate_hz, self.buffers)
             self.current = (ident, behaviour)
             self.reported_done = False
             loop.set_behaviour(behaviour)

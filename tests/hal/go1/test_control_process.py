@@ -141,3 +141,27 @@ def test_realtime_report_is_one_line_and_never_raises() -> None:
     assert ("SCHED_FIFO 50" in asked) != ("SCHED_FIFO refused" in asked)
     assert gc_enabled == "False"
     assert "real-time not asked for" in not_asked
+
+
+def test_handshakes_record_into_buffers_allocated_before_the_loop() -> None:
+    """A handshake's behaviour takes a buffer allocated when the control process started, emptied,
+    the two in turn; none is allocated inside the loop (with mlockall a minute's buffer took
+    8–11 ms to allocate, the interpreter held, against a 20 ms watchdog)."""
+    from quadshake_cli.hal.go1.control_process import HandshakeSpec, RecordingBuffers, _build
+    from quadshake_cli.handshake.params import Handshake
+    from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
+
+    controller = ControllerSettings()
+    buffers = RecordingBuffers(seconds=2.0, rate_hz=1000.0)
+    first, second = buffers.buffers
+    spec = HandshakeSpec(
+        Handshake(amplitude_cm=5.0, frequency_hz=2.0, stiffness=115.0, duration_s=1.0),
+        (0.16, -0.08, -0.2), (0.0, 0.8, -1.6) * 4, 100.0, 2.0, GraspSettings(), 0.3, 60.0,
+    )  # fmt: skip
+    taken = [_build(spec, controller, 1000.0, buffers).buffer for _ in range(3)]
+    assert taken[0] is first and taken[1] is second and taken[2] is first
+    first.append(0.0, 0, *([(0.0, 0.0, 0.0)] * 6), 0.0, 0.0, 0.0)
+    first.stamp(7, 0.5)
+    assert buffers.take() is second and buffers.take() is first and first.n == 0  # emptied
+    assert first.recording(None).clock is None  # a cleared buffer forgets its stamps
+    assert first.capacity == 2000  # 2 s at 1 kHz, allocated once
