@@ -26,10 +26,10 @@ def _measure(method: str, sessions: Path, out: Path) -> dict[str, float]:
     from quadshake_cli.analysis.pipeline import analyze
 
     pool.start_method = lambda: method  # the one switch: the pool's start method
-    if method == "fork":  # as batch.py did before its workers forked
+    t0 = time.perf_counter()  # the imports count: `quadshake analyze` pays them either way
+    if method == "fork":  # as batch.py did (inside analyze) before its workers forked
         import pandas  # noqa: F401
         import scipy.signal  # noqa: F401
-    t0 = time.perf_counter()
     result = analyze(sessions, out, include_pilot=True, workers=2, cache=False)
     wall = time.perf_counter() - t0
     return {"wall_s": wall, "handshakes": float(result.n_handshakes)}
