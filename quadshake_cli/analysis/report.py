@@ -64,17 +64,20 @@ def study_tables(
     ]
 
 
+def write_table_files(folder: Path, groups: list[tuple[str, list[Table]]]) -> list[Path]:
+    """For each (stem, tables) of groups, ``<stem>.md`` and ``<stem>.tex`` in folder: the tables
+    one after another with their notes. The paths in writing order: every .md, then every .tex."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for suffix, render in (("md", to_markdown), ("tex", to_latex)):
+        for stem, group in groups:
+            path = folder / f"{stem}.{suffix}"
+            atomic_write_text(path, "\n".join(render(t) for t in group))
+            paths.append(path)
+    return paths
+
+
 def write_tables(tables: list[Table], out_dir: Path) -> list[Path]:
     """``tables.md`` (all tables) and ``tables.tex`` in out_dir, plus one ``<key>.md``/``.tex`` each."""
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for name, render in (("md", to_markdown), ("tex", to_latex)):
-        combined = out_dir / f"tables.{name}"
-        atomic_write_text(combined, "\n".join(render(t) for t in tables))
-        paths.append(combined)
-        for t in tables:
-            single = out_dir / f"{t.key}.{name}"
-            atomic_write_text(single, render(t))
-            paths.append(single)
-    return paths
+    return write_table_files(out_dir, [("tables", tables), *((t.key, [t]) for t in tables)])

@@ -189,16 +189,9 @@ def compare(
 
 def _write_tables(folder: Path, stem: str, tables: list) -> list[Path]:
     """stem.md and stem.tex in folder: the tables with their notes."""
-    from quadshake_cli.analysis.table_format import to_latex, to_markdown
-    from quadshake_cli.study.records import atomic_write_text
+    from quadshake_cli.analysis.report import write_table_files
 
-    folder.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for suffix, render in (("md", to_markdown), ("tex", to_latex)):
-        path = folder / f"{stem}.{suffix}"
-        atomic_write_text(path, "\n".join(render(t) for t in tables))
-        paths.append(path)
-    return paths
+    return write_table_files(folder, [(stem, tables)])
 
 
 def _protocol_report(folder: Path) -> None:
