@@ -181,6 +181,27 @@ def _backend_options(
     )
 
 
+def _robot_for(
+    ctx, env, protocol, responder, seed, backend, gui, robot_ip, robot_port, bench_config, folder
+):
+    """(BackendOptions, the robot factory) of a session, the backend held for this process.
+
+    On the simulator the responder's hand grasps the paw, else the virtual person of the seed's;
+    the factory validates the backend before any record is written (study/backends.py)."""
+    from quadshake_cli.study.backends import robot_factory
+    from quadshake_cli.study.lock import backend_lock
+
+    hand = getattr(responder, "hand", None) if backend == "sim" else None
+    if backend == "sim" and hand is None:
+        from quadshake_cli.hal.sim.hand import HandParams
+
+        hand = HandParams.of_virtual_subject(seed)
+    options = _backend_options(backend, gui, robot_ip, robot_port, hand, seed, bench_config, folder)
+    make_robot = robot_factory(protocol, options)
+    _hold(ctx, env, backend_lock(options))  # one process per robot
+    return options, make_robot
+
+
 @app.command()
 def start(
     ctx: typer.Context,
@@ -210,8 +231,8 @@ def start(
     bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Run a new subject's session: training pairs, the optimized handshake, validation pairs."""
-    from quadshake_cli.study.backends import robot_factory, robot_name
-    from quadshake_cli.study.lock import backend_lock, subject_lock
+    from quadshake_cli.study.backends import robot_name
+    from quadshake_cli.study.lock import subject_lock
     from quadshake_cli.study.protocol import load_protocol
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.runner import SessionRunner
@@ -224,16 +245,9 @@ def start(
     records.ensure_new()  # before any question is asked
     seed = secrets.randbelow(2**31) if seed is None else seed
     responder = _responder(env, virtual_subject, no_input, p)
-    hand = getattr(responder, "hand", None) if backend == "sim" else None
-    if backend == "sim" and hand is None:
-        from quadshake_cli.hal.sim.hand import HandParams
-
-        hand = HandParams.of_virtual_subject(seed)
-    options = _backend_options(
-        backend, gui, robot_ip, robot_port, hand, seed, bench_config, records.path
+    options, make_robot = _robot_for(
+        ctx, env, p, responder, seed, backend, gui, robot_ip, robot_port, bench_config, records.path
     )
-    make_robot = robot_factory(p, options)  # validates the backend before any record is written
-    _hold(ctx, env, backend_lock(options))  # one process per robot
     metadata = _metadata(env, group, age, operator, consent, no_input, virtual_subject is not None)
     if virtual_subject is not None:
         metadata["virtual_subject"] = responder.describe()
@@ -273,8 +287,8 @@ def resume(
     ),
 ) -> None:
     """Continue an interrupted session at its first unanswered trial (the robot is prepared again)."""
-    from quadshake_cli.study.backends import robot_factory, robot_name
-    from quadshake_cli.study.lock import backend_lock, subject_lock
+    from quadshake_cli.study.backends import robot_name
+    from quadshake_cli.study.lock import subject_lock
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.runner import SessionRunner
 
@@ -286,17 +300,20 @@ def resume(
     runner.open()  # read only: the protocol snapshot the responder and robot are built from
     p = runner.protocol
     responder = _responder(env, virtual_subject, no_input, p)
-    hand = getattr(responder, "hand", None) if backend == "sim" else None
-    if backend == "sim" and hand is None:
-        from quadshake_cli.hal.sim.hand import HandParams
-
-        hand = HandParams.of_virtual_subject(runner.session.seed)
     runner.responder = responder
-    options = _backend_options(
-        backend, gui, robot_ip, robot_port, hand, runner.session.seed, bench_config, records.path
+    options, runner.make_robot = _robot_for(
+        ctx,
+        env,
+        p,
+        responder,
+        runner.session.seed,
+        backend,
+        gui,
+        robot_ip,
+        robot_port,
+        bench_config,
+        records.path,
     )
-    runner.make_robot = robot_factory(p, options)  # validated before any record is written
-    _hold(ctx, env, backend_lock(options))  # one process per robot
     runner.resume(backend, robot=robot_name(options), allow_change=allow_setup_change)
     for note in runner.notices:
         env.message(f"note: {note}")

@@ -106,15 +106,20 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
         ip, port = check_address(ip, port)
         settings = load_go1_settings(bench_config=options.bench_config)
 
+    # what the protocol sets on either backend: the controller, the grasp detector, the timings
+    from_protocol = {
+        "controller": protocol.controller,
+        "grasp": protocol.grasp,
+        "return_s": protocol.return_s,
+        "grasp_timeout_s": protocol.grasp_timeout_s,
+    }
+
     def make() -> Robot:
         if options.backend == "sim":
             from quadshake_cli.hal.sim.robot import SimRobot
 
             return SimRobot(
-                controller=protocol.controller,
-                grasp=protocol.grasp,
-                return_s=protocol.return_s,
-                grasp_timeout_s=protocol.grasp_timeout_s,
+                **from_protocol,
                 hand=options.hand,
                 rng=generator(options.seed, Purpose.SIM_TRIAL_VARIATION),
                 gui=options.gui,
@@ -132,10 +137,7 @@ def robot_factory(protocol: Protocol, options: BackendOptions) -> Callable[[], R
             limits=settings.limits,
             guards=settings.guards,
             encrypt_crc=settings.encrypt_crc,
-            controller=protocol.controller,
-            grasp=protocol.grasp,
-            return_s=protocol.return_s,
-            grasp_timeout_s=protocol.grasp_timeout_s,
+            **from_protocol,
         )
 
     return make
