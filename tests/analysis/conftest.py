@@ -8,6 +8,7 @@ from types import SimpleNamespace
 
 import pandas as pd
 import pytest
+from support.handshake_rows import handshake_row
 
 # subject: (group, optimum a cm, f Hz, k, rating, validation outcomes per trial 1..6)
 # outcomes: 1 = optimized won, 0 = perturbed won, None = about equal.
@@ -68,16 +69,13 @@ def build_study() -> tuple[pd.DataFrame, pd.DataFrame]:
                 else:
                     chosen = slot == "A"
                 rows.append(
-                    dict(
-                        subject=sid,
+                    handshake_row(
+                        sid,
+                        "learning",
+                        *params,
                         group=group,
-                        phase="training",
-                        category="learning",
                         trial=trial,
                         slot=slot,
-                        amplitude_cm=params[0],
-                        frequency_hz=params[1],
-                        stiffness=params[2],
                         is_passive=passive,
                         chosen=chosen,
                         **_metrics("learning", group, sign, passive),
@@ -85,18 +83,14 @@ def build_study() -> tuple[pd.DataFrame, pd.DataFrame]:
                 )
                 sign = -sign
         rows.append(
-            dict(
-                subject=sid,
+            handshake_row(
+                sid,
+                "optimized",
+                a,
+                f,
+                k,
                 group=group,
                 phase="optimized",
-                category="optimized",
-                trial=1,
-                slot="A",
-                amplitude_cm=a,
-                frequency_hz=f,
-                stiffness=k,
-                is_passive=False,
-                chosen=math.nan,
                 **_metrics("optimized", group, 0, False),
             )
         )
@@ -111,15 +105,14 @@ def build_study() -> tuple[pd.DataFrame, pd.DataFrame]:
                 chosen = math.nan if outcome is None else (bool(outcome) == is_opt)
                 cat = "optimized" if is_opt else "testing"
                 rows.append(
-                    dict(
-                        subject=sid,
+                    handshake_row(
+                        sid,
+                        cat,
+                        **p,
                         group=group,
                         phase="validation",
-                        category=cat,
                         trial=trial,
                         slot=slot,
-                        **p,
-                        is_passive=False,
                         chosen=chosen,
                         **_metrics(cat, group, sign, False),
                     )

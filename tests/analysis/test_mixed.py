@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import statsmodels.formula.api as smf
+from support.handshake_rows import handshake_row
 
 from quadshake_cli.analysis.mixed import fit_metric, mixed_model_table
 
@@ -52,22 +53,7 @@ def test_the_category_effect_recovers_a_known_shift_beside_subject_intercepts():
             for _ in range(6):
                 a, f, k = rng.uniform(1, 10), rng.uniform(1, 3.5), rng.uniform(30, 200)
                 y = 50 + intercept + shift + 0.5 * a + rng.normal(0, 1)
-                rows.append(
-                    dict(
-                        subject=f"{n:02d}",
-                        group="female",
-                        phase="training",
-                        category=category,
-                        trial=1,
-                        slot="A",
-                        amplitude_cm=a,
-                        frequency_hz=f,
-                        stiffness=k,
-                        is_passive=False,
-                        chosen=np.nan,
-                        dtw_m=y,
-                    )
-                )
+                rows.append(handshake_row(f"{n:02d}", category, a, f, k, dtw_m=y))
     fit = fit_metric(pd.DataFrame(rows), "dtw_m")
     opt, test, slope = fit.effects["optimized"], fit.effects["testing"], fit.effects["amplitude_cm"]
     assert opt.low < -6.0 < opt.high and abs(opt.estimate + 6.0) < 0.6

@@ -4,6 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from scipy.stats import friedmanchisquare, wilcoxon
+from support.handshake_rows import handshake_row
 
 from quadshake_cli.analysis.within_subject import (
     category_means,
@@ -33,21 +34,9 @@ def _random_study(n: int, rng: np.random.Generator) -> pd.DataFrame:
     for i in range(n):
         for cat, shift in (("learning", 3.0), ("testing", 2.0), ("optimized", 0.0)):
             for _ in range(4):
+                dtw_m = shift + rng.normal(0, 1.0)
                 rows.append(
-                    dict(
-                        subject=f"{i:02d}",
-                        group="female",
-                        phase="training",
-                        category=cat,
-                        trial=1,
-                        slot="A",
-                        amplitude_cm=1.0,
-                        frequency_hz=1.0,
-                        stiffness=50.0,
-                        is_passive=False,
-                        chosen=True,
-                        dtw_m=shift + rng.normal(0, 1.0),
-                    )
+                    handshake_row(f"{i:02d}", cat, 1.0, 1.0, 50.0, chosen=True, dtw_m=dtw_m)
                 )
     return pd.DataFrame(rows)
 

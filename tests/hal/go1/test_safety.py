@@ -3,13 +3,12 @@ leaving the backend carries a torque, gain or angle outside the limits."""
 
 from __future__ import annotations
 
-import json
 import math
-from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from support.go1_vectors import VECTORS
 
 from quadshake_cli.hal.go1.safety import (
     GuardSettings,
@@ -36,9 +35,6 @@ from quadshake_cli.hal.go1.wire import (
     encode_low_cmd,
 )
 
-VECTORS = json.loads(
-    (Path(__file__).parents[3] / "docs" / "specs" / "go1-lowcmd-vectors.json").read_text()
-)
 LIMITS = SafetyLimits.go1()
 SIT_Q = (-0.123, 0.086, -1.898, -0.510, 1.285, -1.570, 0.017, 1.291, -2.522, -0.017, 1.291, -2.522)
 

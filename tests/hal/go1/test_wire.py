@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import json
 import math
 import struct
 from array import array
-from pathlib import Path
 
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from support.go1_vectors import VECTORS
 
 from quadshake_cli.hal.go1 import wire
 from quadshake_cli.hal.go1.wire import (
@@ -40,9 +39,6 @@ from quadshake_cli.hal.go1.wire import (
     encrypt_crc_word,
 )
 
-VECTORS = json.loads(
-    (Path(__file__).parents[3] / "docs" / "specs" / "go1-lowcmd-vectors.json").read_text()
-)
 NAMES = VECTORS["conventions"]["motor_order"]
 CMD_VECTORS = {v["name"]: v for v in VECTORS["lowcmd_vectors"]}
 STATE_VECTOR = VECTORS["lowstate_vectors"][0]
