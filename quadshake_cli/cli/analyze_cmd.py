@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from quadshake_cli.cli.environment import Environment, env_of
+from quadshake_cli.cli.options import SESSIONS_DIR
 
 
 def rich_table(table, width: int | None = None):
@@ -80,9 +81,7 @@ def analyze_folder(
 
 def analyze(
     ctx: typer.Context,
-    sessions_dir: Path = typer.Option(
-        Path("sessions"), "--sessions-dir", help="Folder of subject records."
-    ),
+    sessions_dir: Path = SESSIONS_DIR,
     out: Path = typer.Option(Path("reports"), "--out", help="Where tables and figures go."),
     include_pilot: bool = typer.Option(
         False, "--include-pilot", help="Include pilot / simulated sessions."

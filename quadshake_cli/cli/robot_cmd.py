@@ -10,17 +10,11 @@ from pathlib import Path
 import typer
 
 from quadshake_cli.cli.environment import env_of
+from quadshake_cli.cli.options import BENCH_CONFIG, ROBOT_IP, ROBOT_PORT
 
 MAX_CHECK_S = 600.0  # s, the longest `robot check --seconds` listens
 
 app = typer.Typer(help="Drive the robot backends directly.", no_args_is_help=True)
-
-BENCH_CONFIG = typer.Option(
-    None,
-    "--bench-config",
-    help="A lab's Go1 settings YAML (limits, network); its network.robot_ip / robot_port name "
-    "the robot when --robot-ip / --robot-port are not given.",
-)
 
 
 @app.command("try")
@@ -36,8 +30,8 @@ def try_cmd(
     protocol: str = typer.Option("chappuis2024", "--protocol", help="Protocol name or YAML file."),
     gui: bool = typer.Option(False, "--gui", help="Open the PyBullet viewer."),
     as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object."),
-    robot_ip: str = typer.Option(None, "--robot-ip", help="The Go1's address (go1; no default)."),
-    robot_port: int = typer.Option(None, "--robot-port", help="The Go1's UDP port (go1)."),
+    robot_ip: str = ROBOT_IP,
+    robot_port: int = ROBOT_PORT,
     bench_config: Path = BENCH_CONFIG,
 ) -> None:
     """Perform one handshake (with a virtual hand on the simulator) and report what happened."""
@@ -250,8 +244,8 @@ def emulate_cmd(
 @app.command("check")
 def check_cmd(
     ctx: typer.Context,
-    robot_ip: str = typer.Option(None, "--robot-ip", help="The Go1's address (no default)."),
-    robot_port: int = typer.Option(None, "--robot-port", help="The Go1's UDP port."),
+    robot_ip: str = ROBOT_IP,
+    robot_port: int = ROBOT_PORT,
     seconds: float = typer.Option(2.0, "--seconds", help="How long to listen, s (at most 600)."),
     local_ip: str = typer.Option(
         None,

@@ -8,6 +8,7 @@ from pathlib import Path
 import typer
 
 from quadshake_cli.cli.environment import Environment, env_of
+from quadshake_cli.cli.options import BENCH_CONFIG, ROBOT_IP, ROBOT_PORT, SESSIONS_DIR
 
 app = typer.Typer(
     help="Run a subject's session at the bench and look at records.", no_args_is_help=True
@@ -15,18 +16,12 @@ app = typer.Typer(
 
 GROUPS = {"f": "female", "m": "male", "x": "undisclosed"}
 
-SESSIONS_DIR = typer.Option(Path("sessions"), "--sessions-dir", help="Folder of subject records.")
 BACKEND = typer.Option("sim", "--backend", help="sim (PyBullet, default) or go1 (UDP).")
 VIRTUAL = typer.Option(
     None, "--virtual-subject", help="A virtual subject with this seed answers (pilot data)."
 )
 NO_INPUT = typer.Option(False, "--no-input", help="Never prompt; fail if an answer is missing.")
 GUI = typer.Option(False, "--gui", help="Open the PyBullet viewer (sim backend).")
-ROBOT_IP = typer.Option(None, "--robot-ip", help="The Go1's address (go1 backend; no default).")
-ROBOT_PORT = typer.Option(None, "--robot-port", help="The Go1's UDP port (go1 backend).")
-BENCH_CONFIG = typer.Option(
-    None, "--bench-config", help="A lab's Go1 settings YAML (limits, network; may name the robot)."
-)
 
 
 def _hold(ctx: typer.Context, env: Environment, lock) -> None:
