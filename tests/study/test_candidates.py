@@ -113,8 +113,12 @@ class ListeningRobot:
 
 
 @pytest.mark.slow
-def test_twenty_five_subjects_of_the_papers_protocol_each_meet_six_distinct_pairs(tmp_path):
-    """Edge optima are common with the linear learner: none may lose a validation pair."""
+def test_eight_subjects_of_the_papers_protocol_each_meet_six_distinct_pairs(tmp_path):
+    """Edge optima are common with the linear learner: none may lose a validation pair.
+
+    Eight subjects suffice: with these seeds every one of them has an optimum at an edge of a
+    range and three of them a passive one, so both special cases of the rule are exercised
+    through the whole session runner (25 subjects took ~55 s and added nothing new)."""
     from quadshake_cli.study.records import SessionRecords
     from quadshake_cli.study.responders import VirtualSubject
     from quadshake_cli.study.runner import SessionRunner
@@ -126,7 +130,7 @@ def test_twenty_five_subjects_of_the_papers_protocol_each_meet_six_distinct_pair
     }
     fast = protocol_from_mapping(mapping)
     at_edge = passive = 0
-    for n in range(25):
+    for n in range(8):
         subject = VirtualSubject(100 + n, fast.ranges)
         runner = SessionRunner(SessionRecords(tmp_path, f"S{n:02d}"), ListeningRobot, subject)
         runner.start(fast, seed=100 + n, backend="test", metadata={}, simulated=True)
@@ -145,5 +149,6 @@ def test_twenty_five_subjects_of_the_papers_protocol_each_meet_six_distinct_pair
             assert t.plan["alternative"]["applied_change"] != 0
         at_edge += any(t.plan["alternative"]["note"] for t in trials)
         passive += optimum.is_passive
-    print(f"{at_edge} of 25 optima at an edge, {passive} passive")
+    print(f"{at_edge} of 8 optima at an edge, {passive} passive")
     assert at_edge >= 5  # the rule was exercised, not only inner optima
+    assert passive >= 1  # and the passive optima's alternatives too
