@@ -1,4 +1,5 @@
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -9,24 +10,32 @@ import yaml
 TINY = Path(__file__).resolve().parents[1] / "data" / "tiny.yaml"
 
 
+@pytest.fixture(scope="module")
+def pybullet_study(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
+    """One simulated 2-subject PyBullet study of the tiny protocol (seed 4, two workers), for the
+    tests that only read it (copied where a test writes): the simulation is the slow part."""
+    out = tmp_path_factory.mktemp("pybullet") / "study"
+    return out, simulate_process(out, subjects=2, workers=2)
+
+
 @pytest.mark.slow
-def test_simulate_leaves_sessions_and_their_report(cli, tmp_path: Path):
-    out = tmp_path / "study"
-    r = cli("simulate", "--subjects", "2", "--protocol", str(TINY), "--out", str(out),
-            "--workers", "2", "--seed", "3")  # fmt: skip
-    assert r.code == 0, r.err
-    assert "2 of 2 subjects complete" in r.err
+def test_simulate_leaves_sessions_and_their_report(cli, tmp_path: Path, pybullet_study):
+    made, r = pybullet_study
+    assert r.returncode == 0, r.stderr
+    assert "2 of 2 subjects complete" in r.stderr
     for sid in ("sim001", "sim002"):
-        s = yaml.safe_load((out / "sessions" / sid / "session.yaml").read_text())
+        s = yaml.safe_load((made / "sessions" / sid / "session.yaml").read_text())
         assert s["status"] == "complete" and s["simulated"] and s["pilot"]
-    assert (out / "report" / "handshakes.csv").is_file() and (
-        out / "report" / "tables.md"
+    assert (made / "report" / "handshakes.csv").is_file() and (
+        made / "report" / "tables.md"
     ).is_file()
+    out = tmp_path / "study"
+    shutil.copytree(made, out)
     other = cli("simulate", "--subjects", "1", "--protocol", str(TINY), "--out", str(out))
     assert other.code == 5 and "choose a new --out" in other.err  # another study: refused
-    assert "seed 3, not 0" in other.err
+    assert "seed 4, not 0" in other.err
     same = cli("simulate", "--subjects", "2", "--protocol", str(TINY), "--out", str(out),
-               "--workers", "2", "--seed", "3")  # fmt: skip
+               "--workers", "2", "--seed", "4")  # fmt: skip
     assert same.code == 0, same.err
     assert "2 of 2 subjects already complete" in same.err  # the same study: kept as it was
 
@@ -80,13 +89,16 @@ def test_compare_needs_two_protocols(cli):
     assert r.code == 2 and "at least two protocols" in r.err
 
 
-def simulate_process(out: Path, *args: str, crash: str | None = None, subjects: int = 6):
+def simulate_process(
+    out: Path, *args: str, crash: str | None = None, subjects: int = 6, workers: int = 1
+):
     """`quadshake simulate` in a process of its own (a crash point kills it with SIGKILL)."""
     env = {k: v for k, v in os.environ.items() if k != "QUADSHAKE_CRASH_AT"}
     if crash:
         env["QUADSHAKE_CRASH_AT"] = crash
     argv = [sys.executable, "-m", "quadshake_cli", "simulate", "--subjects", str(subjects),
-            "--protocol", str(TINY), "--out", str(out), "--workers", "1", "--seed", "4", *args]  # fmt: skip
+            "--protocol", str(TINY), "--out", str(out), "--workers", str(workers), "--seed", "4",
+            *args]  # fmt: skip
     return subprocess.run(argv, env=env, capture_output=True, text=True, timeout=600)
 
 
@@ -104,10 +116,19 @@ def study_lines(out: Path) -> dict[str, dict]:
     return read_study_file(out / "sessions")
 
 
-@pytest.mark.parametrize("crash", ["subject:3", "study-line:2"])
-def test_a_killed_physics_free_study_continues_when_rerun(tmp_path: Path, crash: str):
-    whole = simulate_process(tmp_path / "whole", "--physics", "none")
+@pytest.fixture(scope="module")
+def physics_free_study(tmp_path_factory) -> Path:
+    """The uninterrupted 6-subject physics-free study (seed 4) both crash points compare with."""
+    out = tmp_path_factory.mktemp("physics-free") / "whole"
+    whole = simulate_process(out, "--physics", "none")
     assert whole.returncode == 0, whole.stderr
+    return out
+
+
+@pytest.mark.parametrize("crash", ["subject:3", "study-line:2"])
+def test_a_killed_physics_free_study_continues_when_rerun(
+    tmp_path: Path, crash: str, physics_free_study: Path
+):
     killed = simulate_process(tmp_path / "killed", "--physics", "none", crash=crash)
     assert killed.returncode == -9  # SIGKILL mid-study
     kept = int(crash.split(":")[1]) - (1 if crash.startswith("study-line") else 0)
@@ -117,7 +138,7 @@ def test_a_killed_physics_free_study_continues_when_rerun(tmp_path: Path, crash:
     assert f"continuing the study in {tmp_path / 'killed' / 'sessions'}: {kept} of 6" in (
         again.stderr
     )
-    expected, got = study_lines(tmp_path / "whole"), study_lines(tmp_path / "killed")
+    expected, got = study_lines(physics_free_study), study_lines(tmp_path / "killed")
     assert sorted(got) == [f"sim00{i}" for i in range(1, 7)]
     assert {s: choices(v) for s, v in got.items()} == {s: choices(v) for s, v in expected.items()}
     torn = list((tmp_path / "killed" / "sessions").glob("insilico.jsonl.torn-*"))
@@ -126,8 +147,10 @@ def test_a_killed_physics_free_study_continues_when_rerun(tmp_path: Path, crash:
 
 
 @pytest.mark.slow
-def test_a_killed_pybullet_study_resumes_the_interrupted_subject(tmp_path: Path):
-    whole = simulate_process(tmp_path / "whole", subjects=2)
+def test_a_killed_pybullet_study_resumes_the_interrupted_subject(tmp_path: Path, pybullet_study):
+    """The uninterrupted study is the shared one (two workers): a resume with one worker must
+    make the same choices, whatever the number of workers."""
+    whole_out, whole = pybullet_study
     assert whole.returncode == 0, whole.stderr
     # event:12 of sim001 (its optimum): the process dies mid-subject
     killed = simulate_process(tmp_path / "killed", crash="event:12", subjects=2)
@@ -141,7 +164,7 @@ def test_a_killed_pybullet_study_resumes_the_interrupted_subject(tmp_path: Path)
     assert "0 of 2 subjects already complete" in again.stderr
     for sid in ("sim001", "sim002"):
         got = yaml.safe_load((sessions / sid / "session.yaml").read_text())
-        want = yaml.safe_load((tmp_path / "whole" / "sessions" / sid / "session.yaml").read_text())
+        want = yaml.safe_load((whole_out / "sessions" / sid / "session.yaml").read_text())
         assert got["status"] == "complete" and choices(got) == choices(want)
         recorded = [r["csv"] for t in got["trials"] for r in t["recordings"]]
         assert len(recorded) == len(set(recorded)) == 7  # no handshake missing or twice
