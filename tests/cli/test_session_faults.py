@@ -5,8 +5,10 @@ Each test reproduces one finding through the CLI; the subprocess ones kill the s
 QUADSHAKE_CRASH_AT=POINT:N (study/records.py) at a chosen event boundary.
 """
 
+import io
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -15,6 +17,9 @@ from pathlib import Path
 import pytest
 import yaml
 from session_process import OPERATOR, run_session
+
+from quadshake_cli.cli.environment import Environment
+from quadshake_cli.cli.main import run
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 TINY = str(DATA / "tiny.yaml")  # 2 training pairs, OPT, 1 validation pair
@@ -56,6 +61,30 @@ def _interrupted_keyboard_session(cli, root: Path, subject: str = "07", keys: st
     return root / subject
 
 
+@pytest.fixture(scope="module")
+def _keyboard_templates(tmp_path_factory) -> dict[str, Path]:
+    """The interrupted keyboard sessions made so far in this module, by the keys typed."""
+    return {}
+
+
+@pytest.fixture
+def keyboard_session(cli, tmp_path_factory, _keyboard_templates):
+    """_interrupted_keyboard_session, simulated once per keys for the whole module and copied
+    into the test's folder (each test breaks or resumes its own copy): these tests judge what
+    is done with the records, so the ~4 simulated handshakes of the same seed and keys need not
+    be redone by every test."""
+
+    def make(root: Path, keys: str = "a") -> Path:
+        if keys not in _keyboard_templates:
+            made = tmp_path_factory.mktemp("keyboard")
+            _interrupted_keyboard_session(cli, made, keys=keys)
+            _keyboard_templates[keys] = made
+        shutil.copytree(_keyboard_templates[keys], root, dirs_exist_ok=True)
+        return root / "07"
+
+    return make
+
+
 # --- subprocess helpers: a virtual subject, killed at a crash point --------------------------------
 
 
@@ -82,8 +111,8 @@ def _answers(folder: Path) -> dict[str, str]:
 # --- item 2: a torn last line ------------------------------------------------------------------
 
 
-def test_a_torn_last_line_is_moved_aside_never_glued_onto(cli, tmp_path: Path):
-    folder = _interrupted_keyboard_session(cli, tmp_path)
+def test_a_torn_last_line_is_moved_aside_never_glued_onto(cli, tmp_path: Path, keyboard_session):
+    folder = keyboard_session(tmp_path)
     log = folder / "events.jsonl"
     complete = log.read_bytes()
     torn = b'{"type":"belief","answers":1,"mean":[-0.180443'  # a full disk mid-write
@@ -100,8 +129,8 @@ def test_a_torn_last_line_is_moved_aside_never_glued_onto(cli, tmp_path: Path):
     assert shown.code == 0 and "V01" in shown.out, shown.err
 
 
-def test_a_complete_last_event_without_its_newline_is_kept(cli, tmp_path: Path):
-    folder = _interrupted_keyboard_session(cli, tmp_path)
+def test_a_complete_last_event_without_its_newline_is_kept(cli, tmp_path, keyboard_session):
+    folder = keyboard_session(tmp_path)
     log = folder / "events.jsonl"
     log.write_bytes(log.read_bytes().rstrip(b"\n"))
     before = len(events(folder))
@@ -193,13 +222,25 @@ def test_a_crash_right_after_completed_is_a_complete_subject(cli, tmp_path, refe
 # --- item 5: session.yaml checked against the log ----------------------------------------------
 
 
-@pytest.fixture
-def complete_subject(cli, tmp_path: Path) -> Path:
-    r = cli(
-        "session", "start", "--subject", "21", "--protocol", TINY, "--sessions-dir", str(tmp_path),
-        "--virtual-subject", "4", "--no-input", "--seed", "9",
+@pytest.fixture(scope="module")
+def _complete_template(tmp_path_factory) -> Path:
+    """A complete virtual subject's session of the tiny protocol, simulated once per module."""
+    root = tmp_path_factory.mktemp("complete")
+    out, err = io.StringIO(), io.StringIO()
+    env = Environment(stdout=out, stderr=err, stdin=io.StringIO(""), width=100, no_color=True)
+    code = run(
+        ["session", "start", "--subject", "21", "--protocol", TINY, "--sessions-dir", str(root),
+         "--virtual-subject", "4", "--no-input", "--seed", "9"], env,
     )  # fmt: skip
-    assert r.code == 0, r.err
+    assert code == 0, err.getvalue()
+    return root
+
+
+@pytest.fixture
+def complete_subject(tmp_path: Path, _complete_template: Path) -> Path:
+    """The complete subject, copied into the test's folder (the tests cut or delete its
+    summary)."""
+    shutil.copytree(_complete_template, tmp_path, dirs_exist_ok=True)
     return tmp_path / "21"
 
 
@@ -243,10 +284,10 @@ def test_a_deleted_summary_does_not_make_the_subject_vanish(cli, complete_subjec
 
 
 def test_resume_with_another_responder_or_backend_is_refused_and_changes_nothing(
-    cli, tmp_path, monkeypatch
+    cli, tmp_path, monkeypatch, keyboard_session
 ):
     monkeypatch.setenv("QUADSHAKE_LOCK_DIR", str(tmp_path / "locks"))
-    folder = _interrupted_keyboard_session(cli, tmp_path)
+    folder = keyboard_session(tmp_path)
     before = snapshot(folder)
     virtual = cli(
         "session", "resume", "--subject", "07", "--sessions-dir", str(tmp_path),
@@ -262,8 +303,10 @@ def test_resume_with_another_responder_or_backend_is_refused_and_changes_nothing
     assert snapshot(folder) == before
 
 
-def test_an_allowed_setup_change_is_recorded_and_flagged_in_analyze(cli, tmp_path):
-    folder = _interrupted_keyboard_session(cli, tmp_path)
+def test_an_allowed_setup_change_is_recorded_and_flagged_in_analyze(
+    cli, tmp_path, keyboard_session
+):
+    folder = keyboard_session(tmp_path)
     r = cli(
         "session", "resume", "--subject", "07", "--sessions-dir", str(tmp_path),
         "--virtual-subject", "3", "--no-input", "--allow-setup-change",
@@ -288,8 +331,8 @@ def test_an_allowed_setup_change_is_recorded_and_flagged_in_analyze(cli, tmp_pat
 # --- item 7: refused commands change no records -------------------------------------------------
 
 
-def test_a_refused_resume_changes_nothing(cli, tmp_path: Path):
-    folder = _interrupted_keyboard_session(cli, tmp_path)
+def test_a_refused_resume_changes_nothing(cli, tmp_path: Path, keyboard_session):
+    folder = keyboard_session(tmp_path)
     before = snapshot(folder)
     r = cli(
         "session", "resume", "--subject", "07", "--sessions-dir", str(tmp_path), "--backend", "go1"
@@ -348,8 +391,8 @@ def test_a_start_that_performed_no_handshake_may_be_started_again(cli, tmp_path:
     assert "unused" not in listed.out and "unreadable" not in listed.out
 
 
-def test_a_subject_with_a_performed_handshake_is_never_reused(cli, tmp_path: Path):
-    folder = _interrupted_keyboard_session(cli, tmp_path, keys="")
+def test_a_subject_with_a_performed_handshake_is_never_reused(cli, tmp_path, keyboard_session):
+    folder = keyboard_session(tmp_path, keys="")
     assert "performed" in kinds(folder)
     before = snapshot(folder)
     r = cli(
@@ -422,8 +465,10 @@ def _break(folder: Path, how: str) -> None:
         ("summary is a folder", "session.yaml cannot be read"),
     ],
 )
-def test_broken_records_are_one_line_exit_1_and_left_untouched(cli, tmp_path, how, said):
-    folder = _interrupted_keyboard_session(cli, tmp_path)
+def test_broken_records_are_one_line_exit_1_and_left_untouched(
+    cli, tmp_path, how, said, keyboard_session
+):
+    folder = keyboard_session(tmp_path)
     _break(folder, how)
     before = snapshot(folder)
     for command in (("show", "07"), ("resume", "--subject", "07")):
