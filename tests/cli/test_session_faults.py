@@ -23,7 +23,7 @@ from quadshake_cli.cli.main import run
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 TINY = str(DATA / "tiny.yaml")  # 2 training pairs, OPT, 1 validation pair
-SHORT = str(DATA / "short.yaml")  # 3 training pairs, OPT, 2 validation pairs
+SHORT = str(DATA / "short_quick.yaml")  # 3 training pairs, OPT, 2 validation pairs; 0.6 s
 
 
 def summary(folder: Path) -> dict:
