@@ -56,6 +56,14 @@ CLOSE_DAMPING_S = 0.02  # s of damping sent after the session asked to close
 # ------------------------------------------------------------------------------ what is sent
 
 
+RECORDING_MARGIN_S = 20.0  # s recorded beyond the grasp timeout: the shake (≤ 10 s) and the return
+
+
+def recording_seconds(grasp_timeout_s: float) -> float:
+    """s of recording a handshake may need: the wait for the grasp, the shake and the way back."""
+    return grasp_timeout_s + RECORDING_MARGIN_S
+
+
 @dataclass(frozen=True)
 class ControlConfig:
     """Everything the control process needs to open the link and run the loop (picklable).
@@ -78,7 +86,7 @@ class ControlConfig:
     cpu: int | None = None
     exit_damping_s: float = 0.5
     raw_log_path: str | None = None
-    recording_s: float = 75.0
+    recording_s: float = recording_seconds(60.0)  # s; 60 s: Go1Robot's default grasp timeout
 
 
 @dataclass(frozen=True)

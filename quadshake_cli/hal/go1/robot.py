@@ -26,6 +26,7 @@ from quadshake_cli.hal.go1.control_process import (
     HandshakeResult,
     HandshakeSpec,
     PawHoldSpec,
+    recording_seconds,
 )
 from quadshake_cli.hal.go1.link import LinkError, LinkStats, RobotAddress
 from quadshake_cli.hal.go1.safety import GuardSettings, SafetyLimits
@@ -35,8 +36,6 @@ from quadshake_cli.handshake.params import Handshake
 from quadshake_cli.handshake.settings import ControllerSettings, GraspSettings
 from quadshake_cli.handshake.state_machine import WAITING
 from quadshake_cli.records.layout import utc_stamp
-
-RECORDING_MARGIN_S = 20.0  # s recorded beyond the grasp timeout: the shake (≤ 10 s) and the return
 
 STAND_RAMP_S = 0.0  # s of Kp/Kd ramp before the first glide (0: the soft start of Safety suffices)
 
@@ -148,7 +147,7 @@ class Go1Robot:
             realtime=self.realtime,
             raw_log_path=None if self.raw_log_path is None else str(self.raw_log_path),
             # the wait, the handshake and the way back: the buffers are allocated up front
-            recording_s=self.grasp_timeout_s + RECORDING_MARGIN_S,
+            recording_s=recording_seconds(self.grasp_timeout_s),
         )
         control = ControlProcess(config)
         try:
