@@ -26,6 +26,8 @@ from quadshake_cli.hal.go1.wire import (
     LowState,
     MotorState,
 )
+from quadshake_cli.handshake.kinematics import CALF_M
+from quadshake_cli.handshake.rotation import quat_to_matrix, roll_pitch
 from quadshake_cli.robot_model import go1_model
 
 # reflected rotor inertia I·N² per joint (hip, thigh, calf), kg·m²: docs/specs/go1-model.md §4
@@ -144,10 +146,8 @@ class PyBulletPlant:
         pos, orn = pb.getLinkState(
             w.robot, self._calf, computeForwardKinematics=1, physicsClientId=w.cid
         )[4:6]
-        from quadshake_cli.handshake.rotation import quat_to_matrix
-
-        r = quat_to_matrix(orn)
-        return (pos[0] - 0.213 * r[0][2], pos[1] - 0.213 * r[1][2], pos[2] - 0.213 * r[2][2])
+        r = quat_to_matrix(orn)  # the foot: the calf's length down its link's z axis
+        return (pos[0] - CALF_M * r[0][2], pos[1] - CALF_M * r[1][2], pos[2] - CALF_M * r[2][2])
 
     def _update_hand(self, cmd: LowCmd) -> tuple | None:
         """Advance the virtual person; the force (N, world) on the foot and its point."""
@@ -203,8 +203,6 @@ class PyBulletPlant:
         return self._state(motor.tau_est(tau, self._motor_rng) if motor.noise_nm else tau)
 
     def _state(self, tau: list[float]) -> LowState:
-        from quadshake_cli.handshake.rotation import quat_to_matrix, roll_pitch
-
         w = self.world
         q, dq = w.joint_states()
         _, quat = w.trunk_pose()
