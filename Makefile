@@ -18,7 +18,7 @@ install: $(STAMP)
 lint: install
 	$(BIN)/ruff check quadshake_cli tests bench
 	$(BIN)/ruff format --check quadshake_cli tests bench
-	$(BIN)/python -m pytest -q -p no:cacheprovider tests/test_layers.py  # the import contract (layers)
+	$(BIN)/python -m pytest -q -p no:cacheprovider -n 0 tests/test_layers.py  # the import contract (layers)
 
 test: install lint
 	$(BIN)/python -m pytest
@@ -36,7 +36,7 @@ bench: install
 # 50 random SIGKILLs of a session (some resumes killed again), each checked against the
 # uninterrupted run of the same seed (tests/study/test_chaos.py; `make test` runs 3).
 chaos: install
-	QUADSHAKE_CHAOS_KILLS=50 $(BIN)/python -m pytest tests/study/test_chaos.py -q
+	QUADSHAKE_CHAOS_KILLS=50 $(BIN)/python -m pytest -n 0 tests/study/test_chaos.py -q
 
 clean:
 	rm -rf $(VENV) build dist .pytest_cache .ruff_cache

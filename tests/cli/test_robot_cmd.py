@@ -15,6 +15,8 @@ from quadshake_cli.hal.go1.link import RobotAddress, UdpLink
 from quadshake_cli.hal.go1.safety import damping_cmd
 from quadshake_cli.hal.go1.wire import BmsState, LowCmd, LowState, MotorState
 
+pytestmark = pytest.mark.udp  # real time against 127.0.0.1: one at a time (tests/conftest.py)
+
 ROOT = Path(__file__).resolve().parents[2]
 
 

@@ -570,6 +570,7 @@ def test_a_robot_driven_by_another_process_is_refused_before_any_record(cli, tmp
 
 
 @pytest.mark.slow
+@pytest.mark.udp  # a control process waits for states: one at a time with the other go1 tests
 def test_a_start_on_a_silent_robot_leaves_a_subject_that_start_reuses(cli, tmp_path, monkeypatch):
     monkeypatch.setenv("QUADSHAKE_LOCK_DIR", str(tmp_path / "locks"))
     silent = cli(

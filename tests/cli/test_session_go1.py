@@ -20,6 +20,8 @@ from emulator_process import counters, start_emulator, stop_emulator
 
 from quadshake_cli.hal.go1.settings import BENCH_CONFIG_ENV
 
+pytestmark = pytest.mark.udp  # real time against 127.0.0.1: one at a time (tests/conftest.py)
+
 ROOT = Path(__file__).resolve().parents[2]
 SHORT = ROOT / "tests" / "data" / "short.yaml"
 TINY = ROOT / "tests" / "data" / "tiny.yaml"  # 2 training pairs, OPT, 1 validation pair, 0.6 s

@@ -25,6 +25,8 @@ from quadshake_cli.hal.go1.wire import (
     encode_low_cmd,
 )
 
+pytestmark = pytest.mark.udp  # real time against 127.0.0.1: one at a time (tests/conftest.py)
+
 
 class NetworkTestPlant:
     """Placeholder plant for networking tests only: no physics, it just counts and records."""

@@ -19,6 +19,8 @@ from pathlib import Path
 import pytest
 from emulator_process import counters, read_journal, start_emulator, stop_emulator
 
+pytestmark = pytest.mark.udp  # real time against 127.0.0.1: one at a time (tests/conftest.py)
+
 HERE = Path(__file__).resolve().parent
 TINY = HERE.parents[1] / "data" / "tiny.yaml"
 

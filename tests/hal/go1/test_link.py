@@ -22,6 +22,8 @@ from quadshake_cli.hal.go1.wire import (
     encrypt_crc_word,
 )
 
+pytestmark = pytest.mark.udp  # real time against 127.0.0.1: one at a time (tests/conftest.py)
+
 LOOPBACK = "127.0.0.1"
 NOT_ROBOTS = {LOOPBACK, "0.0.0.0", "255.255.255.255"}  # loopback, and addresses we refuse
 

@@ -13,6 +13,8 @@ from quadshake_cli.hal.go1.loop import ControlLoop, LoopStats, PeriodicScheduler
 from quadshake_cli.hal.go1.safety import GuardSettings, Safety, SafetyLimits, damping_cmd
 from quadshake_cli.hal.go1.wire import LowCmd, LowState, MotorCmd, decode_low_cmd, encode_low_state
 
+pytestmark = pytest.mark.udp  # real time against 127.0.0.1: one at a time (tests/conftest.py)
+
 
 class SimClock:
     """A clock that only moves when slept on (and by ``cost`` per reading, for busy-waits)."""

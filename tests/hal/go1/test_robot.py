@@ -18,6 +18,8 @@ from quadshake_cli.handshake.params import Handshake
 from quadshake_cli.robot_model import go1_model
 from quadshake_cli.study.protocol import load_protocol
 
+pytestmark = pytest.mark.udp  # real time against 127.0.0.1: one at a time (tests/conftest.py)
+
 # shorter transitions than robots/go1.yaml so the tests stay fast (same poses)
 FAST = dataclasses.replace(
     go1_model().poses, stand_settle_s=0.2, sit_s=1.2, paw_s=0.6, paw_hold_s=0.5
