@@ -55,11 +55,15 @@ def records(sessions: Path, subject: str = "g1") -> tuple[dict, list[dict]]:
 
 
 @pytest.mark.slow
-def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
+def test_whole_session_over_udp_with_loss_and_jitter(cli, tmp_path, bench_config) -> None:
+    """The tiny protocol over a link that loses 20 % of the states and delays each by up to
+    0.4 ms: the session completes, and every recording is whole."""
     bench_config(
         1.0
     )  # generous: a loaded CI machine stalls processes; the watchdog is tested apart
-    proc, port, status = start_emulator("--subject-seed", "1", "--protocol", str(TINY))
+    proc, port, status = start_emulator(
+        "--subject-seed", "1", "--protocol", str(TINY), "--drop-rate", "0.2", "--jitter-ms", "0.4"
+    )
     try:
         assert "virtual subject 1 grasps" in status and "expects 0.6 s shakes" in status
         r = session(cli, tmp_path, port, TINY)
@@ -92,45 +96,18 @@ def test_whole_short_session_over_udp(cli, tmp_path, bench_config) -> None:
         assert abs((tick[-1] - tick[0]) - (len(frame) - 1)) <= 0.01 * len(frame) + 2
     # the emulator checked every command: none malformed, none beyond the limits
     assert code == 130 and ", 0 rejected, 0 beyond limits," in final
+    counts = counters(final)
+    assert counts["dropped"] > 0.15 * (counts["answered"] + counts["dropped"])  # 20 % never came
     # the raw log of the control loop lies beside the recordings, one line of numpy to read
     (raw_file,) = (tmp_path / "g1" / "raw").glob("go1-raw-*.npy")
     raw = np.load(raw_file)
-    answered = counters(final)["answered"]
+    answered = counts["answered"]
     assert 0.5 * answered <= int(raw["new_state"].sum()) <= answered  # a row per tick with a state
     ticks = raw["tick"][raw["new_state"] == 1].astype(np.int64)
     # the robot's clock in order (it stands still at tick 1 until the first command drives it)
     assert np.all(np.diff(ticks) >= 0) and ticks[-1] - ticks[0] > 0.5 * len(ticks)
     shaking_torque = np.abs(raw["cmd_tau"][:, 0:3]).max(axis=0)  # FR (motors 0-2): torque mode
     assert np.all(shaking_torque > 0.5) and np.all(shaking_torque <= (23.7, 23.7, 35.55))
-
-
-@pytest.mark.slow
-def test_session_completes_with_loss_and_jitter(cli, tmp_path, bench_config) -> None:
-    bench_config(
-        1.0
-    )  # generous: a loaded CI machine stalls processes; the watchdog is tested apart
-    protocol = tmp_path / "one-pair.yaml"  # the tiny protocol with one pair per phase
-    base = yaml.safe_load(TINY.read_text())
-    base.update(base="chappuis2024", training={"pairs": 1}, validation={"pairs": 1})
-    protocol.write_text(yaml.safe_dump(base))
-    proc, port, _ = start_emulator(
-        "--subject-seed", "1", "--protocol", str(protocol), "--drop-rate", "0.2",
-        "--jitter-ms", "0.4",
-    )  # fmt: skip
-    try:
-        r = session(cli, tmp_path, port, protocol)
-    finally:
-        code, final = stop_emulator(proc)
-    assert r.code == 0, r.err
-    summary, events = records(tmp_path)
-    assert summary["status"] == "complete"
-    assert sum(e["type"] == "performed" for e in events) == 2 + 1 + 2
-    counts = dict(
-        (part.split()[1], int(part.split()[0]))
-        for part in final.split(": ", 1)[1].strip().split(", ")
-    )
-    assert counts["dropped"] > 0.15 * (counts["answered"] + counts["dropped"])  # 20 % never came
-    assert counts["rejected"] == 0 and counts["beyond"] == 0
 
 
 @pytest.mark.slow
@@ -168,7 +145,7 @@ def test_silence_damps_within_the_watchdog_and_saves_interrupted(
 @pytest.mark.slow
 @pytest.mark.parametrize(("sig", "status"), [("SIGTERM", 143), ("SIGHUP", 129)])
 def test_sigterm_and_sighup_take_the_ctrl_c_path(tmp_path, sig: str, status: int) -> None:
-    """A go1 session sent SIGTERM / SIGHUP mid-study: damping reaches the robot, the session
+    """A go1 session sent SIGTERM / SIGHUP mid-handshake: damping reaches the robot, the session
     is saved as interrupted (resumable), and the exit status is 128 + the signal's number."""
     import os
     import signal
@@ -199,7 +176,8 @@ def test_sigterm_and_sighup_take_the_ctrl_c_path(tmp_path, sig: str, status: int
         events_file = sessions / "g1" / "events.jsonl"
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline and run.poll() is None:
-            if events_file.exists() and '"performed"' in events_file.read_text():
+            # the first pair planned: the robot sits with its paw up, waiting for the hand
+            if events_file.exists() and '"planned"' in events_file.read_text():
                 break
             time.sleep(0.05)
         assert run.poll() is None, run.stderr.read()
