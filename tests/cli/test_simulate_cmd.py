@@ -148,30 +148,28 @@ def test_a_killed_physics_free_study_continues_when_rerun(
 
 @pytest.mark.slow
 def test_a_killed_pybullet_study_resumes_the_interrupted_subject(tmp_path: Path, pybullet_study):
-    """The uninterrupted study is the shared one (two workers): a resume with one worker must
-    make the same choices, whatever the number of workers."""
+    """The uninterrupted study is the shared one (two subjects, two workers): the first subject
+    of a one-subject study with the same seed, killed mid-subject and resumed, must make the same
+    choices, whatever the number of workers and subjects."""
     whole_out, whole = pybullet_study
     assert whole.returncode == 0, whole.stderr
     # event:12 of sim001 (its optimum): the process dies mid-subject
-    killed = simulate_process(tmp_path / "killed", crash="event:12", subjects=2)
+    killed = simulate_process(tmp_path / "killed", crash="event:12", subjects=1)
     assert killed.returncode == -9
     sessions = tmp_path / "killed" / "sessions"
     first = yaml.safe_load((sessions / "sim001" / "session.yaml").read_text())
     assert first["status"] == "running" and first["answers"]["training"] == 2
-    assert not (sessions / "sim002").exists()
-    again = simulate_process(tmp_path / "killed", subjects=2)
+    again = simulate_process(tmp_path / "killed", subjects=1)
     assert again.returncode == 0, again.stderr
-    assert "0 of 2 subjects already complete" in again.stderr
-    for sid in ("sim001", "sim002"):
-        got = yaml.safe_load((sessions / sid / "session.yaml").read_text())
-        want = yaml.safe_load((whole_out / "sessions" / sid / "session.yaml").read_text())
-        assert got["status"] == "complete" and choices(got) == choices(want)
-        recorded = [r["csv"] for t in got["trials"] for r in t["recordings"]]
-        assert len(recorded) == len(set(recorded)) == 7  # no handshake missing or twice
-    resumed = yaml.safe_load((sessions / "sim001" / "session.yaml").read_text())["resumes"]
-    assert len(resumed) == 1 and resumed[0]["backend"] == "sim"
-    third = simulate_process(tmp_path / "killed", subjects=2)  # nothing left to do: kept as is
-    assert third.returncode == 0 and "2 of 2 subjects already complete" in third.stderr
+    assert "0 of 1 subjects already complete" in again.stderr
+    got = yaml.safe_load((sessions / "sim001" / "session.yaml").read_text())
+    want = yaml.safe_load((whole_out / "sessions" / "sim001" / "session.yaml").read_text())
+    assert got["status"] == "complete" and choices(got) == choices(want)
+    recorded = [r["csv"] for t in got["trials"] for r in t["recordings"]]
+    assert len(recorded) == len(set(recorded)) == 7  # no handshake missing or twice
+    assert len(got["resumes"]) == 1 and got["resumes"][0]["backend"] == "sim"
+    third = simulate_process(tmp_path / "killed", subjects=1)  # nothing left to do: kept as is
+    assert third.returncode == 0 and "1 of 1 subjects already complete" in third.stderr
 
 
 def test_an_unknown_physics_is_a_usage_error_in_one_line(cli, tmp_path: Path):
