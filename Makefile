@@ -20,8 +20,10 @@ lint: install
 	$(BIN)/ruff format --check quadshake_cli tests bench
 	$(BIN)/python -m pytest -q -p no:cacheprovider -n 0 tests/test_layers.py  # the import contract (layers)
 
+# bytecode caching on even where PYTHONDONTWRITEBYTECODE is set: every worker would otherwise
+# re-run pytest's assertion rewriting of every test file (~3 s of CPU each)
 test: install lint
-	$(BIN)/python -m pytest
+	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest
 
 # the development lane: no slow tests (whole sessions, UDP against the emulator), stop at the first failure
 test-fast: install

@@ -1,6 +1,6 @@
 """How the suite shares the machine: in parallel, with the real-time tests one at a time.
 
-pyproject.toml runs the suite in worker processes (pytest-xdist, ``-n 4 --dist loadgroup``) so
+pyproject.toml runs the suite in worker processes (pytest-xdist, ``-n 5 --dist loadgroup``) so
 that a loaded 2-core machine still finishes it in minutes. Two rules place the tests:
 
 - the tests of one file run in one worker, so a module's fixtures are built once;
