@@ -20,8 +20,8 @@ lint: install
 	$(BIN)/ruff format --check quadshake_cli tests bench
 	$(BIN)/python -m pytest -q -p no:cacheprovider -n 0 tests/test_layers.py  # the import contract (layers)
 
-# bytecode caching on even where PYTHONDONTWRITEBYTECODE is set: every worker would otherwise
-# re-run pytest's assertion rewriting of every test file (~3 s of CPU each)
+# bytecode caching on even where PYTHONDONTWRITEBYTECODE is set (these machines set it): otherwise each
+# worker, each later run and each CLI subprocess compiles its modules again (~3 s of CPU per worker)
 test: install lint
 	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest
 
